@@ -1,0 +1,1 @@
+//! (compliance: filled in by its issue.)

@@ -1,0 +1,1 @@
+//! (modal: filled in by its issue.)

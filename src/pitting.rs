@@ -1,0 +1,1 @@
+//! (pitting: filled in by its issue.)

@@ -1,0 +1,1 @@
+//! (quadrature: filled in by its issue.)

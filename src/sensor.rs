@@ -1,0 +1,1 @@
+//! (sensor: filled in by its issue.)

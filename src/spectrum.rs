@@ -1,0 +1,1 @@
+//! (spectrum: filled in by its issue.)
