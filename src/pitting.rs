@@ -516,16 +516,43 @@ fn interval_crossings(p: &Pit, q: &Pit, out: &mut Vec<f64>) {
     }
 }
 
-/// Shortest decimal (mm) that parses back to exactly `metres`.
+/// `metres` in millimetres as the shortest plain decimal that [`parse_mm`] reads back exactly:
+/// the shortest round-trip digits of the value in metres with the decimal point moved by three
+/// places as text (a float multiplication by 1000 would not round-trip).
 fn fmt_mm(metres: f64) -> String {
-    let mm = metres * 1e3;
-    for precision in 0..=17 {
-        let s = format!("{mm:.precision$}");
-        if s.parse::<f64>().map(|v| v / 1e3) == Ok(metres) {
-            return s;
-        }
+    if metres == 0.0 {
+        return "0".to_owned();
     }
-    format!("{mm:e}")
+    let sci = format!("{metres:e}");
+    let (mantissa, exponent) = sci.split_once('e').expect("`{:e}` has an exponent");
+    let exponent = exponent
+        .parse::<i32>()
+        .expect("`{:e}` exponent is an integer")
+        + 3;
+    let (sign, mantissa) = match mantissa.strip_prefix('-') {
+        Some(m) => ("-", m),
+        None => ("", mantissa),
+    };
+    let digits: String = mantissa.chars().filter(|c| *c != '.').collect();
+    let body = if exponent < 0 {
+        format!("0.{}{digits}", "0".repeat((-exponent - 1) as usize))
+    } else {
+        let int_len = exponent as usize + 1;
+        if digits.len() <= int_len {
+            format!("{digits}{}", "0".repeat(int_len - digits.len()))
+        } else {
+            format!("{}.{}", &digits[..int_len], &digits[int_len..])
+        }
+    };
+    format!("{sign}{body}")
+}
+
+/// A millimetre decimal as metres, rounded once (the exponent shift is done by the parser).
+fn parse_mm(text: &str) -> Option<f64> {
+    if text.is_empty() || text.contains(['e', 'E']) {
+        return text.parse::<f64>().ok().map(|mm| mm / 1e3);
+    }
+    format!("{text}e-3").parse().ok()
 }
 
 impl fmt::Display for PitLayout {
@@ -576,15 +603,14 @@ impl FromStr for PitLayout {
             }
             let mut v = [0.0; 5];
             for (k, (field, name)) in fields.iter().zip(["u", "z", "a", "b", "depth"]).enumerate() {
-                let mm: f64 = field
-                    .parse()
-                    .map_err(|_| err(format!("{name} = {field:?} is not a number")))?;
-                if !(mm.is_finite() && mm >= 0.0) {
+                let metres = parse_mm(field)
+                    .ok_or_else(|| err(format!("{name} = {field:?} is not a number")))?;
+                if !(metres.is_finite() && metres >= 0.0) {
                     return Err(err(format!(
-                        "{name} = {mm} must be finite and non-negative"
+                        "{name} = {field} mm must be finite and non-negative"
                     )));
                 }
-                v[k] = mm / 1e3;
+                v[k] = metres;
             }
             pits.push(Pit {
                 center_height: v[0],
