@@ -477,6 +477,22 @@ mod tests {
     }
 
     #[test]
+    fn pit_boundary_angles_match_the_notes_centre_line_values() {
+        // gear-model.md §1.3: heights 1.7 / 2.1 / 2.5 mm along the centre line are reached at
+        // 16.11° / 18.33° / 20.37° (the target paper reads 15.64° / 17.99° / 20.05°).
+        let g = default_pair();
+        for (height, deg) in [(1.7e-3, 16.11), (2.1e-3, 18.33), (2.5e-3, 20.37)] {
+            let theta = g
+                .pinion_angle_at_contact_height(height)
+                .unwrap()
+                .to_degrees();
+            assert!((theta - deg).abs() < 0.005, "{height}: {theta}");
+        }
+        assert!((g.engagement_angle().to_degrees() - 32.73514).abs() < 1e-4);
+        assert!(g.pinion_angle_at_contact_height(6e-3).is_none());
+    }
+
+    #[test]
     fn contact_starts_at_gear_tip_and_ends_at_pinion_tip() {
         let g = default_pair();
         let start = g.contact(0.0);

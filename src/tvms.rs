@@ -131,6 +131,7 @@ pub enum TvmsError {
 struct Piece {
     start: f64,
     end: f64,
+    inv_len: f64,
     clustered: bool,
     /// Per interval: cubic coefficients in the local t ∈ [0, 1].
     coeffs: Vec<[f64; 4]>,
@@ -148,6 +149,7 @@ impl Piece {
         let mut piece = Self {
             start,
             end,
+            inv_len: 1.0 / (end - start),
             clustered,
             coeffs: Vec::new(),
         };
@@ -167,8 +169,9 @@ impl Piece {
         self.start + (self.end - self.start) * u
     }
 
+    #[inline]
     fn s_of(&self, tau: f64) -> f64 {
-        let u = (tau - self.start) / (self.end - self.start);
+        let u = (tau - self.start) * self.inv_len;
         if self.clustered {
             (1.0 - 2.0 * u).clamp(-1.0, 1.0).acos() * std::f64::consts::FRAC_1_PI
         } else {
@@ -180,7 +183,8 @@ impl Piece {
     fn eval(&self, tau: f64) -> f64 {
         let n = self.coeffs.len();
         let y = self.s_of(tau) * n as f64;
-        let i = (y.floor().max(0.0) as usize).min(n - 1);
+        // `as` saturates negatives to 0 and truncates (= floor for y ≥ 0) without a libm call.
+        let i = (y as usize).min(n - 1);
         let t = y - i as f64;
         let [c0, c1, c2, c3] = self.coeffs[i];
         c0 + t * (c1 + t * (c2 + t * c3))
@@ -296,6 +300,7 @@ pub struct MeshStiffnessTable {
     pitted: PairTable,
     teeth: u32,
     pitch: f64,
+    inv_pitch: f64,
     engagement: f64,
     /// Length of the first (one more pair in contact) part of each pitch, rad.
     extra_part: f64,
@@ -404,6 +409,7 @@ impl MeshStiffnessTable {
             pitted,
             teeth,
             pitch,
+            inv_pitch: 1.0 / pitch,
             engagement,
             extra_part,
             base_pairs,
@@ -481,13 +487,31 @@ impl MeshStiffnessTable {
     /// The pinion teeth in contact on `seg` and their local angles at `theta1`.
     #[inline]
     fn teeth_on(&self, seg: &ContactSegment, theta1: f64) -> impl Iterator<Item = (u32, f64)> {
-        let leading = (seg.index / self.segments_per_pitch) as u32;
+        // segments_per_pitch is 1 or 2: a shift, not an integer division, on the hot path.
+        let leading = (seg.index >> (self.segments_per_pitch - 1)) as u32;
+        self.teeth_led_by(leading, seg.pairs_in_contact, theta1)
+    }
+
+    /// Teeth `leading`, `leading − 1`, ... (`pairs` of them) and their local angles at `theta1`.
+    #[inline]
+    fn teeth_led_by(
+        &self,
+        leading: u32,
+        pairs: u32,
+        theta1: f64,
+    ) -> impl Iterator<Item = (u32, f64)> {
+        let x = theta1 - f64::from(leading) * self.pitch;
+        // Local angles of interest lie in [−margin, ε·p + margin] ⊂ (centre − π, centre + π).
         let centre = 0.5 * self.engagement;
-        (0..seg.pairs_in_contact).map(move |k| {
-            let tooth = (leading + self.teeth - k % self.teeth) % self.teeth;
-            let x = theta1 - f64::from(tooth) * self.pitch;
-            // Local angles of interest lie in [−margin, ε·p + margin] ⊂ (centre − π, centre + π).
-            (tooth, x - TAU * ((x - centre) / TAU).round())
+        let tau0 = x - TAU * floor((x - centre) * INV_TAU + 0.5);
+        (0..pairs).map(move |k| {
+            // k < pairs in contact ≤ 3 < z1.
+            let tooth = if leading >= k {
+                leading - k
+            } else {
+                leading + self.teeth - k
+            };
+            (tooth, tau0 + f64::from(k) * self.pitch)
         })
     }
 
@@ -503,9 +527,9 @@ impl MeshStiffnessTable {
 impl MeshStiffness for MeshStiffnessTable {
     fn segment_at(&self, theta1: f64) -> ContactSegment {
         let count = self.breakpoints.len();
-        let mut rev = (theta1 / TAU).floor();
+        let mut rev = floor(theta1 * INV_TAU);
         let r = theta1 - rev * TAU;
-        let j = ((r / self.pitch).floor().max(0.0) as usize).min(self.teeth as usize - 1);
+        let j = ((r * self.inv_pitch) as usize).min(self.teeth as usize - 1);
         let local = r - j as f64 * self.pitch;
         let mut index = j * self.segments_per_pitch
             + usize::from(self.segments_per_pitch == 2 && local >= self.extra_part);
@@ -551,6 +575,38 @@ impl MeshStiffness for MeshStiffnessTable {
             .map(|(tooth, tau)| self.pair_stiffness(tooth, tau))
             .sum()
     }
+
+    /// The value of `stiffness_on_segment(&segment_at(θ), θ)` up to rounding (the local angles
+    /// come from the reduced θ directly, and within an ulp of a breakpoint either side may be
+    /// taken), without building the segment's bounds: the fast path for output and plots.
+    #[inline]
+    fn mesh_stiffness(&self, theta1: f64) -> f64 {
+        let r = theta1 - floor(theta1 * INV_TAU) * TAU;
+        let j = ((r * self.inv_pitch) as usize).min(self.teeth as usize - 1);
+        let local = r - j as f64 * self.pitch;
+        let pairs = self.base_pairs + u32::from(self.extra_part > 0.0 && local < self.extra_part);
+        let leading = j as u32;
+        let mut sum = 0.0;
+        for k in 0..pairs {
+            let tooth = if leading >= k {
+                leading - k
+            } else {
+                leading + self.teeth - k
+            };
+            sum += self.pair_stiffness(tooth, local + f64::from(k) * self.pitch);
+        }
+        sum
+    }
+}
+
+const INV_TAU: f64 = 1.0 / TAU;
+
+/// ⌊x⌋ without a libm call (the baseline x86-64 target has no rounding instruction), for
+/// |x| < 2⁶³.
+#[inline]
+fn floor(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t > x { t - 1.0 } else { t }
 }
 
 fn validate_options(o: &TvmsOptions) -> Result<(), TvmsError> {

@@ -46,7 +46,12 @@ proptest! {
         prop_assert!(s.end - s.start <= t.pair().mesh_pitch_angle());
         prop_assert!(s.pairs_in_contact == 1 || s.pairs_in_contact == 2);
         let k = t.mesh_stiffness(theta);
-        prop_assert_eq!(k, t.stiffness_on_segment(&s, theta));
+        // The fast path reduces θ differently from the segment branch: equal up to rounding of
+        // the local angle, a few ulp(θ), times |d ln k/dθ| < 10 /rad (true away from the
+        // sqrt-type pit edges, which random θ miss).
+        let on_segment = t.stiffness_on_segment(&s, theta);
+        let tolerance = 1e-13 + 1e-14 * theta.abs();
+        prop_assert!(((k - on_segment) / on_segment).abs() < tolerance, "{} vs {}", k, on_segment);
         prop_assert!(k > 1e8 && k < 1e9);
         // The smooth branch continues a little past both ends of the segment.
         let eps = 1e-3;
