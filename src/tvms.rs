@@ -238,15 +238,48 @@ fn clamped_spline(f: &[f64]) -> Vec<[f64; 4]> {
 #[derive(Clone, Debug)]
 struct PairTable {
     pieces: Vec<Piece>,
+    /// Uniform buckets over the table's range: the piece holding each bucket's left end, so
+    /// that finding the piece is O(1) however many pit edges there are.
+    buckets: Vec<usize>,
+    start: f64,
+    bucket_scale: f64,
 }
 
 impl PairTable {
+    /// `pieces` must be contiguous and sorted.
+    fn new(pieces: Vec<Piece>) -> Self {
+        let start = pieces[0].start;
+        let end = pieces[pieces.len() - 1].end;
+        let count = 4 * pieces.len();
+        let bucket_scale = count as f64 / (end - start);
+        let mut buckets = Vec::with_capacity(count);
+        let mut i = 0;
+        for b in 0..count {
+            let left = start + b as f64 / bucket_scale;
+            while i + 1 < pieces.len() && left >= pieces[i].end {
+                i += 1;
+            }
+            buckets.push(i);
+        }
+        Self {
+            pieces,
+            buckets,
+            start,
+            bucket_scale,
+        }
+    }
+
     #[inline]
     fn eval(&self, tau: f64) -> f64 {
         let last = self.pieces.len() - 1;
-        let mut i = 0;
+        let b = (((tau - self.start) * self.bucket_scale) as usize).min(self.buckets.len() - 1);
+        let mut i = self.buckets[b];
         while i < last && tau >= self.pieces[i].end {
             i += 1;
+        }
+        // Rounding of the bucket's left end can start one piece late.
+        if i > 0 && tau < self.pieces[i].start {
+            i -= 1;
         }
         self.pieces[i].eval(tau)
     }
@@ -344,18 +377,18 @@ impl MeshStiffnessTable {
             }
         };
         let intervals = |len: f64, clustered: bool| {
-            let stretch = if clustered { PI } else { 1.0 };
-            (len * stretch / options.table_step).ceil() as usize
+            // A pitted piece, however short, spans a quarter wave of sqrt-type change in s:
+            // 12 intervals keep its cubic spline well below 1e-6 (4 gave 4e-6 on a 0.07° piece).
+            let (stretch, minimum) = if clustered { (PI, 12) } else { (1.0, 4) };
+            ((len * stretch / options.table_step).ceil() as usize).max(minimum)
         };
-        let healthy = PairTable {
-            pieces: vec![Piece::build(
-                lo,
-                hi,
-                false,
-                intervals(hi - lo, false),
-                |t| stiffness(&healthy_model, t),
-            )?],
-        };
+        let healthy = PairTable::new(vec![Piece::build(
+            lo,
+            hi,
+            false,
+            intervals(hi - lo, false),
+            |t| stiffness(&healthy_model, t),
+        )?]);
         let pitted = if layout.is_healthy() {
             healthy.clone()
         } else {
@@ -367,17 +400,26 @@ impl MeshStiffnessTable {
                 .collect();
             cuts.insert(0, lo);
             cuts.push(hi);
-            let mut pieces = Vec::with_capacity(cuts.len() - 1);
-            for w in cuts.windows(2) {
-                pieces.push(Piece::build(
-                    w[0],
-                    w[1],
-                    true,
-                    intervals(w[1] - w[0], true),
-                    |t| stiffness(&pitted_model, t),
-                )?);
+            let lengths: Vec<f64> = cuts.windows(2).map(|w| w[1] - w[0]).collect();
+            let mut pieces = Vec::with_capacity(lengths.len());
+            for (i, w) in cuts.windows(2).enumerate() {
+                // The neighbours' far edges are singular too (sqrt-type). Near this piece's
+                // ends the clustered intervals are ~π·h_s·sqrt(len·δ) wide at distance δ, so
+                // with a neighbour of length g the worst ratio of interval width to distance
+                // from that singularity is ~(π/2)·h_s·sqrt(len/g): bound it (crowded custom
+                // layouts; presets are unaffected).
+                let gap = [i.checked_sub(1), Some(i + 1)]
+                    .into_iter()
+                    .flatten()
+                    .filter_map(|j| lengths.get(j))
+                    .fold(f64::INFINITY, |a, &b| a.min(b));
+                let crowding = (8.0 * (lengths[i] / gap).sqrt()).ceil();
+                let n = intervals(lengths[i], true).max(crowding as usize);
+                pieces.push(Piece::build(w[0], w[1], true, n, |t| {
+                    stiffness(&pitted_model, t)
+                })?);
             }
-            PairTable { pieces }
+            PairTable::new(pieces)
         };
 
         let teeth = pair.params().pinion_teeth;
@@ -681,5 +723,20 @@ mod tests {
         // The jump at the exit of a tooth is the exiting pair's stiffness.
         let after = t.mesh_stiffness(s.end + 1e-12);
         assert!(before - after > 0.3 * before);
+    }
+
+    #[test]
+    fn mean_stiffness_is_the_revolution_average() {
+        let t = table(PittingLevel::Severe);
+        // Midpoint rule: each of the 36 jumps (≈ 2e8 N/m) costs at most jump·h/2 of the
+        // integral, i.e. a relative error below 36·2e8·h/(2·2π·4e8) ≈ 2.5e-6 for n = 360 000.
+        let n = 360_000;
+        let h = TAU / n as f64;
+        let avg = (0..n)
+            .map(|i| t.mesh_stiffness((i as f64 + 0.5) * h))
+            .sum::<f64>()
+            / n as f64;
+        let rel = ((t.mean_stiffness() - avg) / avg).abs();
+        assert!(rel < 5e-6, "{rel:e}");
     }
 }

@@ -25,6 +25,15 @@ fn preset(level: PittingLevel, shape: &PitShape) -> MeshStiffnessTable {
     )
 }
 
+/// The reference for table accuracy: `nodes` Gauss nodes per piece, read through [`direct`].
+fn converged(pair: &GearPair, layout: &PitLayout, nodes: usize) -> MeshStiffnessTable {
+    let options = TvmsOptions {
+        quadrature_nodes: nodes,
+        ..TvmsOptions::default()
+    };
+    build(pair, layout, &options)
+}
+
 /// Mesh stiffness computed directly from the compliance model (no table).
 fn direct(table: &MeshStiffnessTable, theta: f64) -> f64 {
     table
@@ -197,14 +206,7 @@ fn default_table_is_within_1e_6_of_a_converged_computation() {
     for level in PittingLevel::ALL {
         let layout = PitLayout::preset(level, &shape, L);
         let table = build(&pair, &layout, &TvmsOptions::default());
-        let converged = build(
-            &pair,
-            &layout,
-            &TvmsOptions {
-                quadrature_nodes: 64,
-                ..TvmsOptions::default()
-            },
-        );
+        let converged = converged(&pair, &layout, 64);
         for &theta in window.iter().chain(&revolution) {
             let k = table.mesh_stiffness(theta);
             let reference = direct(&converged, theta);
@@ -342,4 +344,36 @@ fn b_changes_the_window_extent_more_than_its_depth() {
     eprintln!("b 0.2 → 0.3 mm: window extent {extent_change:+.3}, deepest Δk {depth_change:+.3}");
     assert!(extent_change > 0.3);
     assert!(extent_change > 3.0 * depth_change.abs());
+}
+
+#[test]
+fn crowded_custom_layout_is_tabulated_within_1e_6() {
+    // 24 overlapping pits of unequal depths at 24 different heights: many table pieces, many
+    // interval-crossing breakpoints.
+    let pits: Vec<Pit> = (0..24)
+        .map(|i| Pit {
+            center_height: (0.6 + 0.16 * f64::from(i)) * 1e-3,
+            center_width_position: (3.0 + 0.7 * f64::from(i % 5)) * 1e-3,
+            semi_axis_width: 0.6e-3,
+            semi_axis_height: 0.25e-3,
+            depth: (0.2 + 0.05 * f64::from(i % 3)) * 1e-3,
+        })
+        .collect();
+    let layout = PitLayout::new(pits);
+    let pair = pair();
+    let table = build(&pair, &layout, &TvmsOptions::default());
+    let converged = converged(&pair, &layout, 48);
+    let healthy = preset(PittingLevel::Healthy, &PitShape::default());
+    let mut deepest: f64 = 0.0;
+    for theta in engagement_grid(1_500) {
+        let reference = direct(&converged, theta);
+        assert!(
+            rel(table.mesh_stiffness(theta), reference) <= 1e-6,
+            "θ = {theta}: table {} direct {} converged {reference}",
+            table.mesh_stiffness(theta),
+            direct(&table, theta)
+        );
+        deepest = deepest.max(1.0 - reference / healthy.mesh_stiffness(theta));
+    }
+    assert!(deepest > 0.01, "the layout must matter: {deepest}");
 }
