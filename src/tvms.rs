@@ -4,6 +4,18 @@
 //! holds the current pinion angle, integrates up to the segment's end, and evaluates the
 //! stiffness on that segment's smooth branch ([`MeshStiffness::stiffness_on_segment`]) at
 //! every stage, even a stage that lands a hair past the breakpoint.
+//!
+//! [`MeshStiffnessTable`] implements that contract for the potential-energy model. Only pinion
+//! tooth 0 carries pits, so the table spans a full revolution: k(θ1) = Σ_j k_pair(θ1 − j·2π/z1)
+//! over the teeth in contact, with θ1 = 0 when tooth 0 enters. Tooth j enters at j·2π/z1 and
+//! leaves at (j + ε)·2π/z1; those angles are the breakpoints, found by arithmetic, so segment
+//! lookup is O(1) and the jumps are exact. Each tooth pair's stiffness is a clamped cubic
+//! spline of its own local angle, tabulated over the engagement plus a margin on both sides:
+//! one table for the healthy teeth (uniform nodes) and one for tooth 0, split at every angle
+//! where the contact height crosses a pit breakpoint and mapped by
+//! τ = a + (b − a)(1 − cos πs)/2 on each piece, which makes the square-root edges of the pit
+//! widths smooth in s. At the defaults the table is within ~1e-7 of a converged direct
+//! computation (`examples/bench_tvms.rs` prints the figure).
 
 use crate::compliance::{PairCompliance, PairModel, Workspace};
 use crate::geometry::{ContactPosition, GearPair};
@@ -80,7 +92,9 @@ pub struct TvmsOptions {
     pub base_root_mismatch: bool,
     /// Gauss–Legendre nodes per quadrature piece (pieces split at pit edges).
     pub quadrature_nodes: usize,
-    /// Nominal spacing of the stiffness table's nodes, rad of pinion angle.
+    /// Node spacing of the healthy teeth's stiffness table, rad of pinion angle. The pitted
+    /// tooth's pieces (split at every pit breakpoint, nodes clustered at both ends) are at
+    /// least twice as dense in their middle, with at least 12 intervals each.
     pub table_step: f64,
     /// How far each tooth's table extends beyond its entry and exit angles, rad; the smooth
     /// branch stays valid that far outside a segment.
