@@ -1,6 +1,9 @@
 //! Benchmark of the TVMS engine: build time of the full-revolution table, cost of one k(θ)
 //! lookup, and the table's accuracy against a converged direct computation. Prints medians.
 //!
+//! Times are this thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`), so time slices lost to other
+//! processes on a shared machine do not count; the wall-clock medians are printed too.
+//!
 //! ```text
 //! cargo run --release --example bench_tvms
 //! ```
@@ -11,6 +14,33 @@ use pitted_gear_pair::tvms::{MeshStiffness, MeshStiffnessTable, TvmsOptions};
 use std::f64::consts::TAU;
 use std::hint::black_box;
 use std::time::Instant;
+
+/// This thread's CPU time, s.
+fn cpu_time() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec; the clock id is a constant libc defines.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    assert_eq!(rc, 0, "clock_gettime(CLOCK_THREAD_CPUTIME_ID) failed");
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+/// (CPU seconds, wall seconds) of one run of `f`.
+fn timed(mut f: impl FnMut()) -> (f64, f64) {
+    let (c0, w0) = (cpu_time(), Instant::now());
+    f();
+    (cpu_time() - c0, w0.elapsed().as_secs_f64())
+}
+
+/// Medians of the CPU and the wall times.
+fn medians(runs: &[(f64, f64)]) -> (f64, f64) {
+    (
+        median(runs.iter().map(|r| r.0).collect()),
+        median(runs.iter().map(|r| r.1).collect()),
+    )
+}
 
 fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -29,13 +59,12 @@ fn main() -> anyhow::Result<()> {
     );
     for level in PittingLevel::ALL {
         let layout = PitLayout::preset(level, &shape, pair.params().face_width);
-        let builds: Vec<f64> = (0..31)
+        let builds: Vec<(f64, f64)> = (0..31)
             .map(|_| {
-                let t0 = Instant::now();
-                let table = MeshStiffnessTable::build(&pair, &layout, &options);
-                let dt = t0.elapsed().as_secs_f64();
-                black_box(table).expect("default build succeeds");
-                dt
+                timed(|| {
+                    let table = MeshStiffnessTable::build(&pair, &layout, &options);
+                    black_box(table).expect("default build succeeds");
+                })
             })
             .collect();
         let table = MeshStiffnessTable::build(&pair, &layout, &options)?;
@@ -47,28 +76,29 @@ fn main() -> anyhow::Result<()> {
                 (x as f64 / (1u64 << 53) as f64) * 4.0 * TAU - TAU
             })
             .collect();
-        let lookups: Vec<f64> = (0..21)
+        let per_call = |r: (f64, f64)| (r.0 / thetas.len() as f64, r.1 / thetas.len() as f64);
+        let lookups: Vec<(f64, f64)> = (0..21)
             .map(|_| {
-                let t0 = Instant::now();
-                let mut sum = 0.0;
-                for &th in &thetas {
-                    sum += table.mesh_stiffness(black_box(th));
-                }
-                black_box(sum);
-                t0.elapsed().as_secs_f64() / thetas.len() as f64
+                per_call(timed(|| {
+                    let mut sum = 0.0;
+                    for &th in &thetas {
+                        sum += table.mesh_stiffness(black_box(th));
+                    }
+                    black_box(sum);
+                }))
             })
             .collect();
 
         // An integrator's access pattern: θ increasing in small steps.
-        let sequential: Vec<f64> = (0..21)
+        let sequential: Vec<(f64, f64)> = (0..21)
             .map(|_| {
-                let t0 = Instant::now();
-                let mut sum = 0.0;
-                for i in 0..thetas.len() {
-                    sum += table.mesh_stiffness(black_box(i as f64 * 1e-4));
-                }
-                black_box(sum);
-                t0.elapsed().as_secs_f64() / thetas.len() as f64
+                per_call(timed(|| {
+                    let mut sum = 0.0;
+                    for i in 0..thetas.len() {
+                        sum += table.mesh_stiffness(black_box(i as f64 * 1e-4));
+                    }
+                    black_box(sum);
+                }))
             })
             .collect();
 
@@ -93,12 +123,19 @@ fn main() -> anyhow::Result<()> {
                 ((k - reference) / reference).abs()
             })
             .fold(0.0, f64::max);
+        let (build_cpu, build_wall) = medians(&builds);
+        let (random_cpu, random_wall) = medians(&lookups);
+        let (seq_cpu, seq_wall) = medians(&sequential);
         println!(
-            "{level:>8}: build median {:.2} ms (min {:.2}), k(θ) median {:.1} ns random / {:.1} ns sequential, max rel error vs converged {worst:.2e}, mean k {:.6e} N/m",
-            median(builds.clone()) * 1e3,
-            builds.iter().copied().fold(f64::INFINITY, f64::min) * 1e3,
-            median(lookups) * 1e9,
-            median(sequential) * 1e9,
+            "{level:>8}: build {:.2} ms cpu ({:.2} wall) | k(θ) random {:.1} ns cpu ({:.1} wall), \
+             sequential {:.1} ns cpu ({:.1} wall) | max rel error vs converged {worst:.2e} | \
+             mean k {:.6e} N/m",
+            build_cpu * 1e3,
+            build_wall * 1e3,
+            random_cpu * 1e9,
+            random_wall * 1e9,
+            seq_cpu * 1e9,
+            seq_wall * 1e9,
             table.mean_stiffness()
         );
     }

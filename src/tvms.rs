@@ -195,12 +195,13 @@ impl Piece {
 
     #[inline]
     fn eval(&self, tau: f64) -> f64 {
-        let n = self.coeffs.len();
-        let y = self.s_of(tau) * n as f64;
+        // Conversions through u32: f64 ↔ u64 has no single SSE2 instruction, f64 ↔ i64 has.
         // `as` saturates negatives to 0 and truncates (= floor for y ≥ 0) without a libm call.
-        let i = (y as usize).min(n - 1);
-        let t = y - i as f64;
-        let [c0, c1, c2, c3] = self.coeffs[i];
+        let n = self.coeffs.len() as u32;
+        let y = self.s_of(tau) * f64::from(n);
+        let i = (y as u32).min(n - 1);
+        let t = y - f64::from(i);
+        let [c0, c1, c2, c3] = self.coeffs[i as usize];
         c0 + t * (c1 + t * (c2 + t * c3))
     }
 }
@@ -286,7 +287,8 @@ impl PairTable {
     #[inline]
     fn eval(&self, tau: f64) -> f64 {
         let last = self.pieces.len() - 1;
-        let b = (((tau - self.start) * self.bucket_scale) as usize).min(self.buckets.len() - 1);
+        let b =
+            (((tau - self.start) * self.bucket_scale) as u32 as usize).min(self.buckets.len() - 1);
         let mut i = self.buckets[b];
         while i < last && tau >= self.pieces[i].end {
             i += 1;
@@ -585,7 +587,7 @@ impl MeshStiffness for MeshStiffnessTable {
         let count = self.breakpoints.len();
         let mut rev = floor(theta1 * INV_TAU);
         let r = theta1 - rev * TAU;
-        let j = ((r * self.inv_pitch) as usize).min(self.teeth as usize - 1);
+        let j = ((r * self.inv_pitch) as u32 as usize).min(self.teeth as usize - 1);
         let local = r - j as f64 * self.pitch;
         let mut index = j * self.segments_per_pitch
             + usize::from(self.segments_per_pitch == 2 && local >= self.extra_part);
@@ -638,10 +640,9 @@ impl MeshStiffness for MeshStiffnessTable {
     #[inline]
     fn mesh_stiffness(&self, theta1: f64) -> f64 {
         let r = theta1 - floor(theta1 * INV_TAU) * TAU;
-        let j = ((r * self.inv_pitch) as usize).min(self.teeth as usize - 1);
-        let local = r - j as f64 * self.pitch;
+        let leading = ((r * self.inv_pitch) as u32).min(self.teeth - 1);
+        let local = r - f64::from(leading) * self.pitch;
         let pairs = self.base_pairs + u32::from(self.extra_part > 0.0 && local < self.extra_part);
-        let leading = j as u32;
         let mut sum = 0.0;
         for k in 0..pairs {
             let tooth = if leading >= k {
