@@ -271,6 +271,10 @@ fn draw_levels(
     pair: &GearPair,
     shape: &PitShape,
 ) -> Result<()> {
+    // A user naming out/figs/tvms.png expects the folder to appear, as --sweeps does.
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)?;
+    }
     let root = BitMapBackend::new(path, (1400, 1050)).into_drawing_area();
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 26))?;
