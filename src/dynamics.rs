@@ -131,6 +131,19 @@ pub struct DynamicsParams {
     pub max_step: f64,
     /// Accelerometer filter.
     pub sensor: SensorParams,
+    /// Runge–Kutta method of the substeps.
+    pub method: RungeKutta,
+}
+
+/// Explicit Runge–Kutta methods available for the substeps; both keep their order across
+/// the stiffness jumps because the steps split there.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RungeKutta {
+    /// Classic fourth-order method, 4 stages.
+    Classic4,
+    /// Butcher's sixth-order method, 7 stages.
+    #[default]
+    Butcher6,
 }
 
 /// Density of steel used by [`DynamicsParams::default`], kg/m³.
@@ -164,6 +177,7 @@ impl DynamicsParams {
             mesh_damping_ratio: 0.07,
             max_step: DEFAULT_MAX_STEP,
             sensor: SensorParams::default(),
+            method: RungeKutta::default(),
         }
     }
 
@@ -663,7 +677,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
             let mut done = 0;
             while done < n {
                 let mut trial = [0.0; STATE_LEN];
-                self.rk4(&self.x, hs, &self.segment, &mut trial);
+                self.step(&self.x, hs, &self.segment, &mut trial);
                 let theta = trial[THETA1];
                 if !theta.is_finite() {
                     return false;
@@ -725,7 +739,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 if !(guess > lo && guess < hi) {
                     guess = 0.5 * (lo + hi);
                 }
-                self.rk4(&self.x, guess, &self.segment, &mut end_state);
+                self.step(&self.x, guess, &self.segment, &mut end_state);
                 self.stats.event_iterations += 1;
                 let g = end_state[THETA1] - target;
                 (t_prev, g_prev) = (t_cur, g_cur);
@@ -802,37 +816,170 @@ impl<S: MeshStiffness> GearDynamics<S> {
         self.filter.derivative(z, e.a1, dz);
     }
 
-    /// One classic RK4 step of length `h` on the smooth branch of `segment`.
+    /// One step of the configured Runge–Kutta method on the smooth branch of `segment`.
     #[inline(always)]
-    fn rk4(&self, x: &State, h: f64, segment: &ContactSegment, out: &mut State) {
-        let mut k1 = [0.0; STATE_LEN];
-        let mut k2 = [0.0; STATE_LEN];
-        let mut k3 = [0.0; STATE_LEN];
-        let mut k4 = [0.0; STATE_LEN];
-        let mut stage = [0.0; STATE_LEN];
-        let half = 0.5 * h;
-        self.derivative(x, segment, &mut k1);
-        for i in 0..STATE_LEN {
-            stage[i] = x[i] + half * k1[i];
-        }
-        self.derivative(&stage, segment, &mut k2);
-        for i in 0..STATE_LEN {
-            stage[i] = x[i] + half * k2[i];
-        }
-        self.derivative(&stage, segment, &mut k3);
-        for i in 0..STATE_LEN {
-            stage[i] = x[i] + h * k3[i];
-        }
-        self.derivative(&stage, segment, &mut k4);
-        let sixth = h / 6.0;
-        for i in 0..STATE_LEN {
-            out[i] = x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    fn step(&self, x: &State, h: f64, segment: &ContactSegment, out: &mut State) {
+        let f = |y: &State, dy: &mut State| self.derivative(y, segment, dy);
+        match self.params.method {
+            RungeKutta::Classic4 => rk4_step(x, h, f, out),
+            RungeKutta::Butcher6 => butcher6_step(x, h, f, out),
         }
     }
 }
+
+/// One classic RK4 step of `ẏ = f(y)`.
+#[inline(always)]
+fn rk4_step(x: &State, h: f64, f: impl Fn(&State, &mut State), out: &mut State) {
+    let mut k1 = [0.0; STATE_LEN];
+    let mut k2 = [0.0; STATE_LEN];
+    let mut k3 = [0.0; STATE_LEN];
+    let mut k4 = [0.0; STATE_LEN];
+    let mut stage = [0.0; STATE_LEN];
+    let half = 0.5 * h;
+    f(x, &mut k1);
+    for i in 0..STATE_LEN {
+        stage[i] = x[i] + half * k1[i];
+    }
+    f(&stage, &mut k2);
+    for i in 0..STATE_LEN {
+        stage[i] = x[i] + half * k2[i];
+    }
+    f(&stage, &mut k3);
+    for i in 0..STATE_LEN {
+        stage[i] = x[i] + h * k3[i];
+    }
+    f(&stage, &mut k4);
+    let sixth = h / 6.0;
+    for i in 0..STATE_LEN {
+        out[i] = x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+    }
+}
+
+/// One step of Butcher's 7-stage sixth-order method for `ẏ = f(y)`.
+#[inline(always)]
+fn butcher6_step(x: &State, h: f64, f: impl Fn(&State, &mut State), out: &mut State) {
+    let mut k = [[0.0; STATE_LEN]; 7];
+    let mut stage = [0.0; STATE_LEN];
+    f(x, &mut k[0]);
+    for s in 1..7 {
+        let a = &BUTCHER6_A[s];
+        for i in 0..STATE_LEN {
+            let mut acc = 0.0;
+            for j in 0..s {
+                acc += a[j] * k[j][i];
+            }
+            stage[i] = x[i] + h * acc;
+        }
+        f(&stage, &mut k[s]);
+    }
+    for i in 0..STATE_LEN {
+        let mut acc = 0.0;
+        for j in 0..7 {
+            acc += BUTCHER6_B[j] * k[j][i];
+        }
+        out[i] = x[i] + h * acc;
+    }
+}
+
+/// Coefficients a_ij of Butcher's 7-stage sixth-order method (Butcher 1964; J. C. Butcher,
+/// Numerical Methods for Ordinary Differential Equations, §32), nodes 0, 1/3, 2/3, 1/3, 1/2,
+/// 1/2, 1. The order conditions are checked in the unit tests.
+const BUTCHER6_A: [[f64; 7]; 7] = [
+    [0.0; 7],
+    [1.0 / 3.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [0.0, 2.0 / 3.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [1.0 / 12.0, 1.0 / 3.0, -1.0 / 12.0, 0.0, 0.0, 0.0, 0.0],
+    [
+        -1.0 / 16.0,
+        9.0 / 8.0,
+        -3.0 / 16.0,
+        -3.0 / 8.0,
+        0.0,
+        0.0,
+        0.0,
+    ],
+    [0.0, 9.0 / 8.0, -3.0 / 8.0, -3.0 / 4.0, 1.0 / 2.0, 0.0, 0.0],
+    [
+        9.0 / 44.0,
+        -9.0 / 11.0,
+        63.0 / 44.0,
+        18.0 / 11.0,
+        0.0,
+        -16.0 / 11.0,
+        0.0,
+    ],
+];
+/// Weights b_j of Butcher's sixth-order method.
+const BUTCHER6_B: [f64; 7] = [
+    11.0 / 120.0,
+    0.0,
+    27.0 / 40.0,
+    27.0 / 40.0,
+    -4.0 / 15.0,
+    -4.0 / 15.0,
+    11.0 / 120.0,
+];
 
 /// How close θ1 must land to a breakpoint: 10⁻¹³ rad, or 4 ulp where θ1 is large.
 fn breakpoint_tolerance(target: f64) -> f64 {
     let a = target.abs();
     (4.0 * (a.next_up() - a)).max(1e-13)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Kepler orbit (eccentricity 0.5) over one period: a nonlinear system, so the error
+    /// ratio on halving the step shows the true order (scalar tests miss some conditions).
+    fn kepler_error(method: RungeKutta, steps: usize) -> f64 {
+        let e: f64 = 0.5;
+        let mut x = [0.0; STATE_LEN];
+        x[0] = 1.0 - e;
+        x[3] = ((1.0 + e) / (1.0 - e)).sqrt();
+        let f = |y: &State, dy: &mut State| {
+            let r3 = (y[0] * y[0] + y[1] * y[1]).powf(1.5);
+            dy[0] = y[2];
+            dy[1] = y[3];
+            dy[2] = -y[0] / r3;
+            dy[3] = -y[1] / r3;
+        };
+        let h = 2.0 * std::f64::consts::PI / steps as f64;
+        for _ in 0..steps {
+            let mut out = [0.0; STATE_LEN];
+            match method {
+                RungeKutta::Classic4 => rk4_step(&x, h, f, &mut out),
+                RungeKutta::Butcher6 => butcher6_step(&x, h, f, &mut out),
+            }
+            x = out;
+        }
+        // After one period the orbit is back at its start.
+        (x[0] - (1.0 - e)).hypot(x[1])
+    }
+
+    #[test]
+    fn runge_kutta_methods_have_their_order_on_a_nonlinear_system() {
+        for (method, order) in [(RungeKutta::Classic4, 4), (RungeKutta::Butcher6, 6)] {
+            let (e1, e2) = (kepler_error(method, 400), kepler_error(method, 800));
+            let observed = (e1 / e2).log2();
+            assert!(
+                (observed - order as f64).abs() < 0.3,
+                "{method:?}: errors {e1:e}, {e2:e}, observed order {observed}"
+            );
+        }
+    }
+
+    #[test]
+    fn butcher6_tableau_is_consistent() {
+        let c: Vec<f64> = BUTCHER6_A.iter().map(|row| row.iter().sum()).collect();
+        let expected = [0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0 / 3.0, 0.5, 0.5, 1.0];
+        for (ci, ei) in c.iter().zip(expected) {
+            assert!((ci - ei).abs() < 1e-15);
+        }
+        // Quadrature conditions Σ b c^(q−1) = 1/q up to q = 6.
+        for q in 1..=6 {
+            let sum: f64 = (0..7).map(|j| BUTCHER6_B[j] * c[j].powi(q - 1)).sum();
+            assert!((sum - 1.0 / q as f64).abs() < 1e-14, "q = {q}");
+        }
+    }
 }
