@@ -16,26 +16,36 @@
 //!   negative T2; balanced when T2 = −T1·r_b2/r_b1).
 //!
 //! # Integrator
-//! Classic RK4 with fixed substeps ≤ [`DynamicsParams::max_step`]. The stiffness is smooth
-//! only between tooth entry/exit angles, and θ1 is a state, so each crossing is a state event:
-//! a substep that would cross the end of the current [`ContactSegment`] is replaced by a step
-//! to the crossing, whose length is found by secant iteration (bracketed, with bisection as
-//! fallback) until θ1 lands on the breakpoint to max(10⁻¹³ rad, 4 ulp); θ1 is then set to the
-//! breakpoint exactly, so the next segment follows from [`MeshStiffness::segment_at`] alone.
-//! Inside every substep all four stages use the smooth branch of the segment the substep
-//! started in. The remainder of the communication step is then covered by a fresh grid of
-//! equal substeps. The system is autonomous (torques are constant within a communication
-//! step), so time is only a label: the end time of `advance(h)` is `t + h` and no substep
-//! length is accumulated. Same state + same inputs → bit-identical result; no allocation.
+//! Explicit Runge–Kutta ([`RungeKutta`]: Butcher's sixth-order method by default, classic RK4
+//! as an option) with fixed internal steps of exactly [`DynamicsParams::max_step`]. The
+//! stiffness is smooth only between tooth entry/exit angles, and θ1 is a state, so each
+//! crossing is a state event: a step that would cross the end of the current
+//! [`ContactSegment`] is replaced by a step to the crossing, whose length is found by secant
+//! iteration (bracketed, bisection as fallback) until θ1 lands on the breakpoint to
+//! max(10⁻¹³ rad, 4 ulp); θ1 is then set to the breakpoint exactly, so the next segment
+//! follows from [`MeshStiffness::segment_at`] alone. Inside every step all stages use the
+//! smooth branch of the segment the step started in.
+//!
+//! The internal steps form a grid of their own, anchored at the start, at every breakpoint
+//! and at every change of the torques; grid times are `anchor + n·max_step` from a counter.
+//! Communication points do not cut that grid: `advance(h)` commits the grid steps that end
+//! by `t + h` and reaches `t + h` itself by a partial step from the last grid point, which is
+//! not committed. So with constant inputs the state at a time T does not depend on the
+//! communication steps that got there (up to the rounding of T itself), and setting the same
+//! torques again every step changes nothing. The system is autonomous within a
+//! communication step, so time is only a label. Same state + same inputs → bit-identical
+//! result; no allocation.
 
+use crate::geometry::GearPair;
 use crate::sensor::{ButterworthLowPass, MAX_FILTER_ORDER, SensorError, SensorParams};
-use crate::tvms::{ContactSegment, MeshStiffness};
+use crate::tvms::{ContactSegment, MeshStiffness, MeshStiffnessTable};
+use std::f64::consts::TAU;
 use thiserror::Error;
 
 /// Mechanical state count (θ1, ω1, θ2, ω2, y1, v1, y2, v2).
 const MECH: usize = 8;
 /// Full integrated state: mechanics followed by the filter states.
-const STATE_LEN: usize = MECH + MAX_FILTER_ORDER;
+pub const STATE_LEN: usize = MECH + MAX_FILTER_ORDER;
 type State = [f64; STATE_LEN];
 
 const THETA1: usize = 0;
@@ -46,6 +56,9 @@ const Y1: usize = 4;
 const V1: usize = 5;
 const Y2: usize = 6;
 const V2: usize = 7;
+
+/// Step refinement next to a smoothness break (see `GearDynamics::grid_step_at`).
+const KINK_REFINEMENT: f64 = 32.0;
 
 /// Default maximum internal step, s (see [`DynamicsParams::max_step`]).
 pub const DEFAULT_MAX_STEP: f64 = 5.0e-6;
@@ -89,6 +102,17 @@ impl MeshGeometry {
     pub fn equivalent_mass(&self, pinion_inertia: f64, gear_inertia: f64) -> f64 {
         let (r1, r2) = (self.pinion_base_radius, self.gear_base_radius);
         pinion_inertia * gear_inertia / (pinion_inertia * r2 * r2 + gear_inertia * r1 * r1)
+    }
+}
+
+impl From<&GearPair> for MeshGeometry {
+    fn from(pair: &GearPair) -> Self {
+        Self {
+            pinion_base_radius: pair.pinion().base_radius(),
+            gear_base_radius: pair.gear().base_radius(),
+            pinion_teeth: pair.pinion().teeth(),
+            gear_teeth: pair.gear().teeth(),
+        }
     }
 }
 
@@ -179,6 +203,20 @@ impl DynamicsParams {
             sensor: SensorParams::default(),
             method: RungeKutta::default(),
         }
+    }
+
+    /// Bodies of `pair` as solid annuli between pitch and bore radius over the face width, of
+    /// `density` (kg/m³); bearing and damping defaults as in
+    /// [`from_dimensions`](Self::from_dimensions).
+    pub fn from_geometry(pair: &GearPair, density: f64) -> Self {
+        Self::from_dimensions(
+            pair.pinion().pitch_radius(),
+            pair.pinion().bore_radius(),
+            pair.gear().pitch_radius(),
+            pair.gear().bore_radius(),
+            pair.params().face_width,
+            density,
+        )
     }
 
     /// Checks every parameter; the error names the first bad one.
@@ -299,20 +337,39 @@ pub struct DynamicsState {
     pub pinion_torque: f64,
     /// Accelerating torque on the gear shaft T2, N·m.
     pub gear_torque: f64,
+    /// Time where the internal step grid was last anchored (start, input change, or tooth
+    /// entry/exit), s.
+    pub grid_anchor_time: f64,
+    /// Internal steps taken since the anchor (an integer stored as f64); the grid point is
+    /// at `grid_anchor_time + grid_steps·grid_step`.
+    pub grid_steps: f64,
+    /// Internal step length since the anchor, s.
+    pub grid_step: f64,
+    /// Integrated state (8 mechanical + filter states) at that grid point.
+    pub grid_state: [f64; STATE_LEN],
 }
+
+const GRID_OFFSET: usize = 1 + MECH + MAX_FILTER_ORDER + 2;
+/// Grid fields before the grid state: anchor time, steps, step length.
+const GRID_HEADER: usize = 3;
 
 impl DynamicsState {
     /// Length of the [`to_array`](Self::to_array) form.
-    pub const LEN: usize = 1 + MECH + MAX_FILTER_ORDER + 2;
+    pub const LEN: usize = GRID_OFFSET + GRID_HEADER + STATE_LEN;
 
-    /// Flat form: time, the 8 mechanical states, the filter states, T1, T2.
+    /// Flat form: time, the 8 mechanical states, the filter states, T1, T2, grid anchor time,
+    /// grid steps, grid step, grid state.
     pub fn to_array(&self) -> [f64; Self::LEN] {
         let mut a = [0.0; Self::LEN];
         a[0] = self.time;
         a[1..1 + MECH].copy_from_slice(&self.mechanical());
         a[1 + MECH..1 + MECH + MAX_FILTER_ORDER].copy_from_slice(&self.filter);
-        a[Self::LEN - 2] = self.pinion_torque;
-        a[Self::LEN - 1] = self.gear_torque;
+        a[GRID_OFFSET - 2] = self.pinion_torque;
+        a[GRID_OFFSET - 1] = self.gear_torque;
+        a[GRID_OFFSET] = self.grid_anchor_time;
+        a[GRID_OFFSET + 1] = self.grid_steps;
+        a[GRID_OFFSET + 2] = self.grid_step;
+        a[GRID_OFFSET + GRID_HEADER..].copy_from_slice(&self.grid_state);
         a
     }
 
@@ -320,6 +377,8 @@ impl DynamicsState {
     pub fn from_array(a: &[f64; Self::LEN]) -> Self {
         let mut filter = [0.0; MAX_FILTER_ORDER];
         filter.copy_from_slice(&a[1 + MECH..1 + MECH + MAX_FILTER_ORDER]);
+        let mut grid_state = [0.0; STATE_LEN];
+        grid_state.copy_from_slice(&a[GRID_OFFSET + GRID_HEADER..]);
         Self {
             time: a[0],
             pinion_phi: a[1 + THETA1],
@@ -331,8 +390,12 @@ impl DynamicsState {
             gear_y: a[1 + Y2],
             gear_v_y: a[1 + V2],
             filter,
-            pinion_torque: a[Self::LEN - 2],
-            gear_torque: a[Self::LEN - 1],
+            pinion_torque: a[GRID_OFFSET - 2],
+            gear_torque: a[GRID_OFFSET - 1],
+            grid_anchor_time: a[GRID_OFFSET],
+            grid_steps: a[GRID_OFFSET + 1],
+            grid_step: a[GRID_OFFSET + 2],
+            grid_state,
         }
     }
 
@@ -422,13 +485,51 @@ pub struct GearDynamics<S: MeshStiffness> {
     params: DynamicsParams,
     filter: ButterworthLowPass,
     coef: Coefficients,
-    time: f64,
-    x: State,
     pinion_torque: f64,
     gear_torque: f64,
-    /// Cache of `active_segment(θ1, ω1)`; a pure function of the state.
+    /// Pinion angles in [0, 2π) where the stiffness is continuous but not smooth (pit edges
+    /// of tooth 0), sorted; steps split there as at the segment ends.
+    kinks: Vec<f64>,
+    /// The committed internal step grid.
+    grid: Grid,
+    /// Communication time, s.
+    time: f64,
+    /// State at `time`, reached from the grid point by a partial step (not committed).
+    x: State,
+    /// Segment of `x` (see `locate`).
     segment: ContactSegment,
+    /// Smooth window of `x`: the part of `segment` between two kinks.
+    window: Window,
     stats: IntegratorStats,
+}
+
+/// A stretch of pinion angle [start, end) inside one segment and between two kinks, on which
+/// the stiffness is smooth.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Window {
+    start: f64,
+    end: f64,
+}
+
+/// The committed part of the integration: a state on the internal step grid.
+#[derive(Clone, Copy, Debug)]
+struct Grid {
+    anchor_time: f64,
+    steps: u64,
+    /// Step length since the anchor: max_step, or max_step/KINK_REFINEMENT near a kink.
+    step: f64,
+    x: State,
+    /// Segment and window of `x`.
+    segment: ContactSegment,
+    window: Window,
+}
+
+/// Result of one attempted substep.
+enum Substep {
+    /// The whole length was integrated inside the segment.
+    Full,
+    /// The step stopped on a breakpoint after this length (s); the segment has changed.
+    Breakpoint(f64),
 }
 
 /// Forces and accelerations at one state.
@@ -471,17 +572,31 @@ impl<S: MeshStiffness> GearDynamics<S> {
             mesh_damping: 2.0 * params.mesh_damping_ratio * (healthy_mean_stiffness * m_e).sqrt(),
         };
         let segment = stiffness.segment_at(0.0);
+        let window = Window {
+            start: segment.start,
+            end: segment.end,
+        };
         let mut dynamics = Self {
             stiffness,
             geometry,
             params,
             filter,
             coef,
-            time: 0.0,
-            x: [0.0; STATE_LEN],
             pinion_torque: 0.0,
             gear_torque: 0.0,
+            kinks: Vec::new(),
+            grid: Grid {
+                anchor_time: 0.0,
+                steps: 0,
+                step: params.max_step,
+                x: [0.0; STATE_LEN],
+                segment,
+                window,
+            },
+            time: 0.0,
+            x: [0.0; STATE_LEN],
             segment,
+            window,
             stats: IntegratorStats::default(),
         };
         dynamics.initialize(0.0, 0.0, 0.0, 0.0)?;
@@ -511,7 +626,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
             .max(0.0);
         let w2 = pinion_w_start * f64::from(self.geometry.pinion_teeth)
             / f64::from(self.geometry.gear_teeth);
-        let segment = self.active_segment(pinion_phi_start, pinion_w_start);
+        let (segment, window) = self.locate(pinion_phi_start, pinion_w_start >= 0.0);
         let k = self
             .stiffness
             .stiffness_on_segment(&segment, pinion_phi_start);
@@ -532,11 +647,49 @@ impl<S: MeshStiffness> GearDynamics<S> {
         self.x = x;
         self.time = 0.0;
         self.segment = segment;
+        self.window = window;
+        self.anchor_grid();
         Ok(())
     }
 
+    /// Restarts the internal step grid at the current state.
+    fn anchor_grid(&mut self) {
+        self.grid = Grid {
+            anchor_time: self.time,
+            steps: 0,
+            step: self.params.max_step,
+            x: self.x,
+            segment: self.segment,
+            window: self.window,
+        };
+    }
+
+    /// Also splits the internal steps where θ1 crosses any of `angles` (rad, taken modulo
+    /// 2π): angles where the stiffness is continuous but not smooth, such as the contact
+    /// crossing a pit edge ([`pit_edge_angles`]). Between splits the error of the method keeps
+    /// its order; across a √-type edge it would not.
+    pub fn with_smoothness_breaks(mut self, angles: &[f64]) -> Result<Self, DynamicsError> {
+        let mut kinks = Vec::with_capacity(angles.len());
+        for &a in angles {
+            finite("smoothness break angle", a)?;
+            kinks.push(a.rem_euclid(TAU));
+        }
+        kinks.sort_by(f64::total_cmp);
+        kinks.dedup();
+        self.kinks = kinks;
+        let state = self.state();
+        self.set_state(&state);
+        Ok(self)
+    }
+
+    /// The smoothness breaks in use, rad in [0, 2π).
+    pub fn smoothness_breaks(&self) -> &[f64] {
+        &self.kinks
+    }
+
     /// Sets the accelerating torques T1 (pinion) and T2 (gear), N·m; they stay constant until
-    /// the next call.
+    /// the next call. A change restarts the internal step grid at the current time (setting
+    /// the same values again changes nothing).
     pub fn set_torques(
         &mut self,
         pinion_torque: f64,
@@ -544,8 +697,13 @@ impl<S: MeshStiffness> GearDynamics<S> {
     ) -> Result<(), DynamicsError> {
         finite("pinion_torque", pinion_torque)?;
         finite("gear_torque", gear_torque)?;
-        self.pinion_torque = pinion_torque;
-        self.gear_torque = gear_torque;
+        if pinion_torque.to_bits() != self.pinion_torque.to_bits()
+            || gear_torque.to_bits() != self.gear_torque.to_bits()
+        {
+            self.pinion_torque = pinion_torque;
+            self.gear_torque = gear_torque;
+            self.anchor_grid();
+        }
         Ok(())
     }
 
@@ -602,6 +760,10 @@ impl<S: MeshStiffness> GearDynamics<S> {
             filter,
             pinion_torque: self.pinion_torque,
             gear_torque: self.gear_torque,
+            grid_anchor_time: self.grid.anchor_time,
+            grid_steps: self.grid.steps as f64,
+            grid_step: self.grid.step,
+            grid_state: self.grid.x,
         }
     }
 
@@ -613,9 +775,32 @@ impl<S: MeshStiffness> GearDynamics<S> {
         self.x[MECH..].copy_from_slice(&state.filter);
         self.pinion_torque = state.pinion_torque;
         self.gear_torque = state.gear_torque;
-        if state.pinion_phi.is_finite() {
-            self.segment = self.active_segment(state.pinion_phi, state.pinion_w);
+        self.grid.anchor_time = state.grid_anchor_time;
+        // Saturating float-to-int cast: a corrupt count cannot panic.
+        self.grid.steps = state.grid_steps as u64;
+        self.grid.step = state.grid_step;
+        self.grid.x = state.grid_state;
+        if self.x[THETA1].is_finite() {
+            (self.segment, self.window) = self.locate(self.x[THETA1], self.x[OMEGA1] >= 0.0);
         }
+        if self.grid.x[THETA1].is_finite() {
+            (self.grid.segment, self.grid.window) =
+                self.locate(self.grid.x[THETA1], self.grid.x[OMEGA1] >= 0.0);
+        }
+    }
+
+    /// Restarts from the visible fields of `state` (time, mechanical and filter states,
+    /// torques) with a new internal step grid anchored there; its grid fields are ignored.
+    /// For starting from an edited or hand-made state; [`set_state`](Self::set_state) is the
+    /// exact restore.
+    pub fn restart_from(&mut self, state: &DynamicsState) {
+        let mut s = *state;
+        s.grid_anchor_time = state.time;
+        s.grid_steps = 0.0;
+        s.grid_step = self.params.max_step;
+        s.grid_state[..MECH].copy_from_slice(&state.mechanical());
+        s.grid_state[MECH..].copy_from_slice(&state.filter);
+        self.set_state(&s);
     }
 
     /// Outputs at the current state.
@@ -644,107 +829,181 @@ impl<S: MeshStiffness> GearDynamics<S> {
 
     /// Advances the model by `h` seconds (a communication step). Allocation-free and
     /// deterministic. On error the state is left as it was before the call.
+    ///
+    /// The internal steps live on their own grid (anchored at the start, at input changes
+    /// and at tooth entries/exits), untouched by communication points: the grid is advanced
+    /// over every full internal step that ends by `t + h`, and the state at `t + h` is reached
+    /// from the last grid point by a partial step that is not committed. With constant inputs
+    /// the result at a time T is therefore the same whatever communication steps led there.
     pub fn advance(&mut self, h: f64) -> Result<(), DynamicsError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(DynamicsError::InvalidStep(h));
         }
-        let start_time = self.time;
-        let saved = (self.x, self.segment, self.stats);
-        if self.integrate(h) {
-            self.time = start_time + h;
+        let target = self.time + h;
+        if self.integrate_to(target) {
+            self.time = target;
             Ok(())
         } else {
-            (self.x, self.segment, self.stats) = saved;
             Err(DynamicsError::NonFinite {
-                time: start_time,
+                time: self.time,
                 step: h,
             })
         }
     }
 
-    /// Integrates the state over `h`; false if it became non-finite.
-    fn integrate(&mut self, h: f64) -> bool {
-        let max_step = self.params.max_step;
-        let mut remaining = h;
-        // Zero-length segment switches in a row: only possible if θ1 dithers on a breakpoint
-        // (ω1 ≈ 0 there); after a few the substep is taken as is rather than looping.
+    /// Commits grid steps up to `target`, then sets `x`, `segment` to the state at `target`.
+    /// False if the state became non-finite; then nothing is changed.
+    fn integrate_to(&mut self, target: f64) -> bool {
+        let mut grid = self.grid;
+        let mut stats = self.stats;
         let mut switches = 0;
-        // Each pass covers what is left with equal substeps until a breakpoint interrupts.
-        'pass: while remaining > 0.0 {
-            let n = (remaining / max_step).ceil().max(1.0);
-            let hs = remaining / n;
-            let n = n as u64;
-            let mut done = 0;
-            while done < n {
-                let mut trial = [0.0; STATE_LEN];
-                self.step(&self.x, hs, &self.segment, &mut trial);
-                let theta = trial[THETA1];
-                if !theta.is_finite() {
-                    return false;
-                }
-                let inside = theta < self.segment.end && theta >= self.segment.start;
-                if inside || switches >= 4 {
-                    self.x = trial;
-                    if !inside {
-                        self.segment = self.active_segment(theta, trial[OMEGA1]);
-                    }
-                    self.stats.substeps += 1;
-                    done += 1;
-                    switches = 0;
-                    continue;
-                }
-                // The substep leaves the segment: stop on the breakpoint instead.
-                let tau = self.step_to_breakpoint(hs, &trial);
-                if tau > 0.0 {
-                    self.stats.substeps += 1;
-                    self.stats.events += 1;
-                    switches = 0;
-                } else {
-                    switches += 1;
-                }
-                if !self.x.iter().all(|v| v.is_finite()) {
-                    return false;
-                }
-                remaining -= done as f64 * hs + tau;
-                continue 'pass;
+        loop {
+            let step = self.grid_step_at(&grid);
+            if step != grid.step {
+                grid.anchor_time += grid.steps as f64 * grid.step;
+                grid.steps = 0;
+                grid.step = step;
             }
-            break;
+            let t_grid = grid.anchor_time + grid.steps as f64 * step;
+            let t_next = grid.anchor_time + (grid.steps + 1) as f64 * step;
+            if t_next > target {
+                break;
+            }
+            match self.substep(
+                &mut grid.x,
+                (&mut grid.segment, &mut grid.window),
+                step,
+                &mut switches,
+                &mut stats,
+            ) {
+                Substep::Full => grid.steps += 1,
+                Substep::Breakpoint(tau) => {
+                    grid.anchor_time = t_grid + tau;
+                    grid.steps = 0;
+                }
+            }
+            if !grid.x.iter().all(|v| v.is_finite()) {
+                return false;
+            }
         }
-        self.x.iter().all(|v| v.is_finite())
+        // The partial step from the grid point to the target, possibly split at a breakpoint.
+        let (mut x, mut segment, mut window) = (grid.x, grid.segment, grid.window);
+        let mut t = grid.anchor_time + grid.steps as f64 * grid.step;
+        while target > t {
+            match self.substep(
+                &mut x,
+                (&mut segment, &mut window),
+                target - t,
+                &mut switches,
+                &mut stats,
+            ) {
+                Substep::Full => break,
+                Substep::Breakpoint(tau) => t += tau,
+            }
+        }
+        if !x.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        self.grid = grid;
+        self.stats = stats;
+        self.x = x;
+        self.segment = segment;
+        self.window = window;
+        true
     }
 
-    /// Replaces the substep `hs` (whose end state `trial` left the current segment) by a step
-    /// of length τ ∈ [0, hs] that ends with θ1 on the crossed breakpoint; updates the state
-    /// and the segment and returns τ.
-    fn step_to_breakpoint(&mut self, hs: f64, trial: &State) -> f64 {
-        let forward = trial[THETA1] >= self.segment.end;
-        let target = if forward {
-            self.segment.end
+    /// Internal step length from a grid point: `max_step`, or `max_step/KINK_REFINEMENT`
+    /// within two steps' rotation of a kink. The TVMS has √-type edges at the kinks, and a
+    /// step next to one has an error ~h^2.5 whatever the method's order; short steps there
+    /// keep that error below the method's own.
+    fn grid_step_at(&self, grid: &Grid) -> f64 {
+        let max_step = self.params.max_step;
+        if self.kinks.is_empty() {
+            return max_step;
+        }
+        let (theta, zone) = (grid.x[THETA1], 2.0 * grid.x[OMEGA1].abs() * max_step);
+        let (w, s) = (&grid.window, &grid.segment);
+        let near_end = w.end < s.end && w.end - theta < zone;
+        let near_start = w.start > s.start && theta - w.start < zone;
+        if near_end || near_start {
+            max_step / KINK_REFINEMENT
         } else {
-            self.segment.start
-        };
+            max_step
+        }
+    }
+
+    /// Integrates `x` over `len` (≤ max_step) on `segment`, or only up to the window's end
+    /// if θ1 would leave the window. `switches` counts zero-length window switches in a row:
+    /// only a θ1 that dithers on a breakpoint (ω1 ≈ 0 there) produces them, and after a few
+    /// the step is taken as is rather than looping.
+    fn substep(
+        &self,
+        x: &mut State,
+        (segment, window): (&mut ContactSegment, &mut Window),
+        len: f64,
+        switches: &mut u32,
+        stats: &mut IntegratorStats,
+    ) -> Substep {
+        let mut trial = [0.0; STATE_LEN];
+        self.step(x, len, segment, &mut trial);
+        let theta = trial[THETA1];
+        let inside = theta < window.end && theta >= window.start;
+        // NaN lands here too: it is accepted and reported by the caller's finiteness check.
+        if inside || !theta.is_finite() || *switches >= 4 {
+            *x = trial;
+            if !inside && theta.is_finite() {
+                (*segment, *window) = self.locate(theta, trial[OMEGA1] >= 0.0);
+            }
+            stats.substeps += 1;
+            *switches = 0;
+            return Substep::Full;
+        }
+        let tau = self.step_to_breakpoint(x, (segment, window), len, &trial, stats);
+        if tau > 0.0 {
+            stats.substeps += 1;
+            stats.events += 1;
+            *switches = 0;
+        } else {
+            *switches += 1;
+        }
+        Substep::Breakpoint(tau)
+    }
+
+    /// Replaces the step of length `len` from `x` (whose end state `trial` left `window`) by
+    /// a step of length τ ∈ [0, len] that ends with θ1 on the crossed window end; updates `x`,
+    /// `segment` and `window` and returns τ.
+    fn step_to_breakpoint(
+        &self,
+        x: &mut State,
+        (segment, window): (&mut ContactSegment, &mut Window),
+        len: f64,
+        trial: &State,
+        stats: &mut IntegratorStats,
+    ) -> f64 {
+        let forward = trial[THETA1] >= window.end;
+        let target = if forward { window.end } else { window.start };
         let tol = breakpoint_tolerance(target);
-        let g0 = self.x[THETA1] - target;
+        let g0 = x[THETA1] - target;
         let mut tau = 0.0;
         if g0.abs() > tol {
             // θ1(τ) is nearly linear (ω1 changes little within a substep), so the secant
             // converges in a few iterations; the bracket [lo, hi] guards it, bisection if a
             // secant guess leaves the bracket.
-            let (mut lo, mut hi) = (0.0, hs);
+            let (mut lo, mut hi) = (0.0, len);
             let (mut t_prev, mut g_prev) = (0.0, g0);
-            let (mut t_cur, mut g_cur) = (hs, trial[THETA1] - target);
+            let (mut t_cur, mut g_cur) = (len, trial[THETA1] - target);
             let mut end_state = *trial;
             for _ in 0..60 {
                 let mut guess = t_cur - g_cur * (t_cur - t_prev) / (g_cur - g_prev);
                 if !(guess > lo && guess < hi) {
                     guess = 0.5 * (lo + hi);
                 }
-                self.step(&self.x, guess, &self.segment, &mut end_state);
-                self.stats.event_iterations += 1;
+                self.step(x, guess, segment, &mut end_state);
+                stats.event_iterations += 1;
                 let g = end_state[THETA1] - target;
                 (t_prev, g_prev) = (t_cur, g_cur);
                 (t_cur, g_cur) = (guess, g);
-                if g.abs() <= tol || !g.is_finite() || hi - lo <= f64::EPSILON * hs {
+                if g.abs() <= tol || !g.is_finite() || hi - lo <= f64::EPSILON * len {
                     break;
                 }
                 if (g > 0.0) == (g0 > 0.0) {
@@ -754,30 +1013,51 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 }
             }
             tau = t_cur;
-            self.x = end_state;
+            *x = end_state;
         }
-        self.x[THETA1] = target;
-        self.segment = self.next_segment(forward);
+        x[THETA1] = target;
+        (*segment, *window) = self.locate(target, forward);
         tau
     }
 
-    /// The segment entered when θ1 leaves the current one forward or backward.
-    fn next_segment(&self, forward: bool) -> ContactSegment {
-        if forward {
-            self.stiffness.segment_at(self.segment.end)
-        } else {
-            self.stiffness.segment_at(self.segment.start.next_down())
+    /// Segment and smooth window that govern motion from θ1 in the given direction: on a
+    /// boundary, the one ahead.
+    fn locate(&self, theta1: f64, forward: bool) -> (ContactSegment, Window) {
+        let mut segment = self.stiffness.segment_at(theta1);
+        if !forward && theta1 == segment.start {
+            segment = self.stiffness.segment_at(theta1.next_down());
         }
-    }
-
-    /// The segment that governs motion from θ1 with speed ω1: on a breakpoint, the one ahead.
-    fn active_segment(&self, theta1: f64, omega1: f64) -> ContactSegment {
-        let segment = self.stiffness.segment_at(theta1);
-        if omega1 < 0.0 && theta1 == segment.start {
-            self.stiffness.segment_at(theta1.next_down())
-        } else {
-            segment
+        let mut window = Window {
+            start: segment.start,
+            end: segment.end,
+        };
+        if let (Some(&first), Some(&last)) = (self.kinks.first(), self.kinks.last()) {
+            let rev = (theta1 / TAU).floor();
+            // Kinks of this revolution and the nearest of its neighbours, in increasing order.
+            let below = (rev - 1.0) * TAU + last;
+            let above = (rev + 1.0) * TAU + first;
+            let kinks = self.kinks.iter().map(|&k| rev * TAU + k);
+            let all = std::iter::once(below)
+                .chain(kinks)
+                .chain(std::iter::once(above));
+            let (mut before, mut prev) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+            let mut next = f64::INFINITY;
+            for k in all {
+                if k <= theta1 {
+                    (before, prev) = (prev, k);
+                } else {
+                    next = k;
+                    break;
+                }
+            }
+            // Moving backward from a kink: the window is the one below it.
+            if !forward && prev == theta1 {
+                (prev, next) = (before, theta1);
+            }
+            window.start = window.start.max(prev);
+            window.end = window.end.min(next);
         }
+        (segment, window)
     }
 
     #[inline(always)]
@@ -881,6 +1161,35 @@ fn butcher6_step(x: &State, h: f64, f: impl Fn(&State, &mut State), out: &mut St
     }
 }
 
+/// Pinion angles (rad, in [0, 2π)) where the contact on the pitted tooth 0 crosses a pit
+/// edge height: there the TVMS is continuous but has √-type edges (the pit width), so the
+/// integrator should split its steps there too ([`GearDynamics::with_smoothness_breaks`]).
+pub fn pit_edge_angles(table: &MeshStiffnessTable) -> Vec<f64> {
+    let pair = table.pair();
+    let engagement = pair.engagement_angle();
+    table
+        .layout()
+        .breakpoint_heights()
+        .into_iter()
+        .filter_map(|h| pair.pinion_angle_at_contact_height(h))
+        .filter(|&t| t > 0.0 && t < engagement)
+        .collect()
+}
+
+impl GearDynamics<MeshStiffnessTable> {
+    /// [`GearDynamics::new`] on a TVMS table, with the steps also split at its pit edges
+    /// ([`pit_edge_angles`]). This is the constructor to use with a pitted table.
+    pub fn from_table(
+        pair: &GearPair,
+        table: MeshStiffnessTable,
+        healthy_mean_stiffness: f64,
+        params: DynamicsParams,
+    ) -> Result<Self, DynamicsError> {
+        let breaks = pit_edge_angles(&table);
+        Self::new(pair, table, healthy_mean_stiffness, params)?.with_smoothness_breaks(&breaks)
+    }
+}
+
 /// Coefficients a_ij of Butcher's 7-stage sixth-order method (Butcher 1964; J. C. Butcher,
 /// Numerical Methods for Ordinary Differential Equations, §32), nodes 0, 1/3, 2/3, 1/3, 1/2,
 /// 1/2, 1. The order conditions are checked in the unit tests.
@@ -929,6 +1238,30 @@ fn breakpoint_tolerance(target: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::GearPairParams;
+
+    #[test]
+    fn defaults_are_the_annuli_of_the_default_pair() {
+        let pair = GearPair::new(GearPairParams::default()).unwrap();
+        let from_pair = DynamicsParams::from_geometry(&pair, STEEL_DENSITY);
+        let d = DynamicsParams::default();
+        for (a, b) in [
+            (from_pair.pinion_mass, d.pinion_mass),
+            (from_pair.pinion_inertia, d.pinion_inertia),
+            (from_pair.gear_mass, d.gear_mass),
+            (from_pair.gear_inertia, d.gear_inertia),
+        ] {
+            assert!((a - b).abs() < 1e-12 * b);
+        }
+        // The figures, to their printed digits.
+        assert!((d.pinion_mass - 0.3784).abs() < 5e-5);
+        assert!((d.pinion_inertia - 2.3032e-4).abs() < 5e-9);
+        assert!((d.gear_mass - 3.0285).abs() < 5e-5);
+        assert!((d.gear_inertia - 1.1190e-2).abs() < 5e-7);
+        let g = MeshGeometry::from(&pair);
+        assert_eq!((g.pinion_teeth, g.gear_teeth), (18, 47));
+        assert!((g.equivalent_mass(d.pinion_inertia, d.gear_inertia) - 0.2305).abs() < 5e-5);
+    }
 
     /// Kepler orbit (eccentricity 0.5) over one period: a nonlinear system, so the error
     /// ratio on halving the step shows the true order (scalar tests miss some conditions).

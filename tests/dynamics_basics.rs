@@ -174,13 +174,11 @@ fn a_diverging_step_is_reported_and_leaves_the_state_untouched() {
         0.0,
     );
     d.advance(1.0 / FS).unwrap();
-    let before = d.state();
     d.set_torques(1e308, -1e308).unwrap();
+    let before = d.state();
     assert!(matches!(
         d.advance(1e-3),
         Err(DynamicsError::NonFinite { .. })
     ));
-    let mut after = d.state();
-    (after.pinion_torque, after.gear_torque) = (before.pinion_torque, before.gear_torque);
-    assert_eq!(after, before);
+    assert_eq!(d.state(), before);
 }

@@ -52,7 +52,7 @@ fn run_mode(mode: usize) -> (f64, Run) {
     s.gear_phi += eps * phi[1];
     s.pinion_y += eps * phi[2];
     s.gear_y += eps * phi[3];
-    d.set_state(&s);
+    d.restart_from(&s);
 
     let m = [
         params.pinion_inertia,

@@ -151,3 +151,36 @@ pub fn state_difference(
         .map(|i| (a[1 + i] - b[1 + i]).abs() / scale[i])
         .fold(0.0, f64::max)
 }
+
+/// The default pair.
+pub fn gear_pair() -> pitted_gear_pair::geometry::GearPair {
+    pitted_gear_pair::geometry::GearPair::new(Default::default()).unwrap()
+}
+
+/// The real TVMS of the default pair at a preset pitting level.
+pub fn table(
+    level: pitted_gear_pair::pitting::PittingLevel,
+) -> pitted_gear_pair::tvms::MeshStiffnessTable {
+    use pitted_gear_pair::pitting::{PitLayout, PitShape};
+    let pair = gear_pair();
+    let layout = PitLayout::preset(level, &PitShape::default(), pair.params().face_width);
+    pitted_gear_pair::tvms::MeshStiffnessTable::build(&pair, &layout, &Default::default()).unwrap()
+}
+
+/// The paper scenario on the real TVMS at `level`, with the healthy mean for the damping.
+pub fn paper_scenario(
+    level: pitted_gear_pair::pitting::PittingLevel,
+    healthy_mean: f64,
+    params: DynamicsParams,
+) -> GearDynamics<pitted_gear_pair::tvms::MeshStiffnessTable> {
+    let pair = gear_pair();
+    let mut d = GearDynamics::from_table(&pair, table(level), healthy_mean, params).unwrap();
+    d.initialize(
+        0.0,
+        PINION_SPEED,
+        PINION_TORQUE,
+        balanced_gear_torque(PINION_TORQUE),
+    )
+    .unwrap();
+    d
+}

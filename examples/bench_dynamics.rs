@@ -1,0 +1,133 @@
+//! Benchmark of the dynamics: 10 s of the paper scenario (severe pitting, 30 Hz, 20 N·m)
+//! sampled at 51.2 kHz, for several internal steps and both Runge–Kutta methods.
+//!
+//! `cargo run --release --example bench_dynamics [-- --runs N]` prints, per configuration,
+//! the median wall time of N runs (default 5), the internal step count, ns per internal step,
+//! and the accuracy: the largest difference over the run's samples against a 4× finer
+//! internal step, per output, relative to the output's largest magnitude.
+
+use anyhow::Result;
+use pitted_gear_pair::dynamics::{DynamicsParams, GearDynamics, RungeKutta, STEEL_DENSITY};
+use pitted_gear_pair::geometry::{GearPair, GearPairParams};
+use pitted_gear_pair::pitting::{PitLayout, PitShape, PittingLevel};
+use pitted_gear_pair::tvms::{MeshStiffnessTable, TvmsOptions};
+use std::f64::consts::PI;
+use std::time::Instant;
+
+const FS: f64 = 51_200.0;
+
+struct Scenario {
+    pair: GearPair,
+    table: MeshStiffnessTable,
+    healthy_mean: f64,
+}
+
+impl Scenario {
+    fn new() -> Result<Self> {
+        let pair = GearPair::new(GearPairParams::default())?;
+        let width = pair.params().face_width;
+        let severe = PitLayout::preset(PittingLevel::Severe, &PitShape::default(), width);
+        let table = MeshStiffnessTable::build(&pair, &severe, &TvmsOptions::default())?;
+        let healthy =
+            MeshStiffnessTable::build(&pair, &PitLayout::healthy(), &TvmsOptions::default())?;
+        Ok(Self {
+            pair,
+            table,
+            healthy_mean: healthy.mean_stiffness(),
+        })
+    }
+
+    fn model(&self, method: RungeKutta, max_step: f64) -> Result<GearDynamics<MeshStiffnessTable>> {
+        let params = DynamicsParams {
+            method,
+            max_step,
+            ..DynamicsParams::from_geometry(&self.pair, STEEL_DENSITY)
+        };
+        let mut d = GearDynamics::new(&self.pair, self.table.clone(), self.healthy_mean, params)?;
+        let t1 = 20.0;
+        let t2 = -t1 * self.pair.gear().base_radius() / self.pair.pinion().base_radius();
+        d.initialize(0.0, 2.0 * PI * 30.0, t1, t2)?;
+        Ok(d)
+    }
+}
+
+/// Samples (pinion_y, pinion_v_y, mesh_dte, sensor_a_y) every `every`-th step of 1/FS.
+fn run(
+    d: &mut GearDynamics<MeshStiffnessTable>,
+    steps: usize,
+    every: usize,
+) -> Result<Vec<[f64; 4]>> {
+    let mut out = Vec::with_capacity(steps / every + 1);
+    for i in 0..steps {
+        d.advance(1.0 / FS)?;
+        if i % every == 0 {
+            let o = d.outputs();
+            out.push([o.pinion_y, o.pinion_v_y, o.mesh_dte, o.sensor_a_y]);
+        }
+    }
+    Ok(out)
+}
+
+fn main() -> Result<()> {
+    let runs: usize = std::env::args()
+        .skip_while(|a| a != "--runs")
+        .nth(1)
+        .map(|s| s.parse())
+        .transpose()?
+        .unwrap_or(5);
+    let s = Scenario::new()?;
+    let steps = (10.0 * FS) as usize;
+    println!(
+        "10 s at 51.2 kHz = {steps} communication steps, severe pitting, median of {runs} runs"
+    );
+    for (method, max_step) in [
+        (RungeKutta::Classic4, 5e-6),
+        (RungeKutta::Butcher6, 1e-5),
+        (RungeKutta::Butcher6, 7.5e-6),
+        (RungeKutta::Butcher6, 5e-6),
+    ] {
+        let mut times = Vec::with_capacity(runs);
+        let mut stats = None;
+        for _ in 0..runs {
+            let mut d = s.model(method, max_step)?;
+            let t0 = Instant::now();
+            let mut checksum = 0.0;
+            for _ in 0..steps {
+                d.advance(1.0 / FS)?;
+                checksum += d.outputs().sensor_a_y;
+            }
+            times.push(t0.elapsed().as_secs_f64());
+            std::hint::black_box(checksum);
+            stats = Some(d.stats());
+        }
+        times.sort_by(f64::total_cmp);
+        let median = times[runs / 2];
+        let stats = stats.expect("runs >= 1");
+        // Accuracy over the first second against a 4x finer internal step.
+        let acc_steps = FS as usize;
+        let coarse = run(&mut s.model(method, max_step)?, acc_steps, 1)?;
+        let fine = run(&mut s.model(method, max_step / 4.0)?, acc_steps, 1)?;
+        let mut err = [0.0f64; 4];
+        let mut scale = [0.0f64; 4];
+        for (c, f) in coarse.iter().zip(&fine) {
+            for k in 0..4 {
+                err[k] = err[k].max((c[k] - f[k]).abs());
+                scale[k] = scale[k].max(f[k].abs());
+            }
+        }
+        println!(
+            "{method:?} max_step {max_step:.2e} s: median {median:.4} s (min {:.4}), {} internal steps ({} at breakpoints, {} secant steps), {:.1} ns/step; \
+             rel. error vs max_step/4: y1 {:.1e}, v1 {:.1e}, dte {:.1e}, sensor {:.1e}",
+            times[0],
+            stats.substeps,
+            stats.events,
+            stats.event_iterations,
+            median / stats.substeps as f64 * 1e9,
+            err[0] / scale[0],
+            err[1] / scale[1],
+            err[2] / scale[2],
+            err[3] / scale[3],
+        );
+    }
+    Ok(())
+}
