@@ -16,6 +16,17 @@ use std::time::Instant;
 
 const FS: f64 = 51_200.0;
 
+/// CPU time of this process, s: on a shared machine it is steadier than wall time.
+fn cpu_time() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec.
+    unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
 struct Scenario {
     pair: GearPair,
     table: MeshStiffnessTable,
@@ -43,7 +54,7 @@ impl Scenario {
             max_step,
             ..DynamicsParams::from_geometry(&self.pair, STEEL_DENSITY)
         };
-        let mut d = GearDynamics::new(&self.pair, self.table.clone(), self.healthy_mean, params)?;
+        let mut d = GearDynamics::from_table(&self.pair, self.table.clone(), self.healthy_mean, params)?;
         let t1 = 20.0;
         let t2 = -t1 * self.pair.gear().base_radius() / self.pair.pinion().base_radius();
         d.initialize(0.0, 2.0 * PI * 30.0, t1, t2)?;
@@ -87,21 +98,26 @@ fn main() -> Result<()> {
         (RungeKutta::Butcher6, 5e-6),
     ] {
         let mut times = Vec::with_capacity(runs);
+        let mut cpu = Vec::with_capacity(runs);
         let mut stats = None;
         for _ in 0..runs {
             let mut d = s.model(method, max_step)?;
             let t0 = Instant::now();
+            let c0 = cpu_time();
             let mut checksum = 0.0;
             for _ in 0..steps {
                 d.advance(1.0 / FS)?;
                 checksum += d.outputs().sensor_a_y;
             }
             times.push(t0.elapsed().as_secs_f64());
+            cpu.push(cpu_time() - c0);
             std::hint::black_box(checksum);
             stats = Some(d.stats());
         }
         times.sort_by(f64::total_cmp);
+        cpu.sort_by(f64::total_cmp);
         let median = times[runs / 2];
+        let median_cpu = cpu[runs / 2];
         let stats = stats.expect("runs >= 1");
         // Accuracy over the first second against a 4x finer internal step.
         let acc_steps = FS as usize;
@@ -116,13 +132,14 @@ fn main() -> Result<()> {
             }
         }
         println!(
-            "{method:?} max_step {max_step:.2e} s: median {median:.4} s (min {:.4}), {} internal steps ({} at breakpoints, {} secant steps), {:.1} ns/step; \
+            "{method:?} max_step {max_step:.2e} s: median wall {median:.4} s (min {:.4}), median CPU {median_cpu:.4} s; \
+             {} internal steps ({} at breakpoints, {} secant steps), {:.1} ns CPU/step; \
              rel. error vs max_step/4: y1 {:.1e}, v1 {:.1e}, dte {:.1e}, sensor {:.1e}",
             times[0],
             stats.substeps,
             stats.events,
             stats.event_iterations,
-            median / stats.substeps as f64 * 1e9,
+            median_cpu / stats.substeps as f64 * 1e9,
             err[0] / scale[0],
             err[1] / scale[1],
             err[2] / scale[2],
