@@ -4,6 +4,18 @@
 //! holds the current pinion angle, integrates up to the segment's end, and evaluates the
 //! stiffness on that segment's smooth branch ([`MeshStiffness::stiffness_on_segment`]) at
 //! every stage, even a stage that lands a hair past the breakpoint.
+//!
+//! [`MeshStiffnessTable`] implements that contract for the potential-energy model. Only pinion
+//! tooth 0 carries pits, so the table spans a full revolution: k(θ1) = Σ_j k_pair(θ1 − j·2π/z1)
+//! over the teeth in contact, with θ1 = 0 when tooth 0 enters. Tooth j enters at j·2π/z1 and
+//! leaves at (j + ε)·2π/z1; those angles are the breakpoints, found by arithmetic, so segment
+//! lookup is O(1) and the jumps are exact. Each tooth pair's stiffness is a clamped cubic
+//! spline of its own local angle, tabulated over the engagement plus a margin on both sides:
+//! one table for the healthy teeth (uniform nodes) and one for tooth 0, split at every angle
+//! where the contact height crosses a pit breakpoint and mapped by
+//! τ = a + (b − a)(1 − cos πs)/2 on each piece, which makes the square-root edges of the pit
+//! widths smooth in s. At the defaults the table is within ~1e-7 of a converged direct
+//! computation (`examples/bench_tvms.rs` prints the figure).
 
 use crate::compliance::{PairCompliance, PairModel, Workspace};
 use crate::geometry::{ContactPosition, GearPair};
@@ -80,7 +92,9 @@ pub struct TvmsOptions {
     pub base_root_mismatch: bool,
     /// Gauss–Legendre nodes per quadrature piece (pieces split at pit edges).
     pub quadrature_nodes: usize,
-    /// Nominal spacing of the stiffness table's nodes, rad of pinion angle.
+    /// Node spacing of the healthy teeth's stiffness table, rad of pinion angle. The pitted
+    /// tooth's pieces (split at every pit breakpoint, nodes clustered at both ends) are at
+    /// least twice as dense in their middle, with at least 12 intervals each.
     pub table_step: f64,
     /// How far each tooth's table extends beyond its entry and exit angles, rad; the smooth
     /// branch stays valid that far outside a segment.
@@ -131,6 +145,7 @@ pub enum TvmsError {
 struct Piece {
     start: f64,
     end: f64,
+    inv_len: f64,
     clustered: bool,
     /// Per interval: cubic coefficients in the local t ∈ [0, 1].
     coeffs: Vec<[f64; 4]>,
@@ -148,6 +163,7 @@ impl Piece {
         let mut piece = Self {
             start,
             end,
+            inv_len: 1.0 / (end - start),
             clustered,
             coeffs: Vec::new(),
         };
@@ -167,8 +183,9 @@ impl Piece {
         self.start + (self.end - self.start) * u
     }
 
+    #[inline]
     fn s_of(&self, tau: f64) -> f64 {
-        let u = (tau - self.start) / (self.end - self.start);
+        let u = (tau - self.start) * self.inv_len;
         if self.clustered {
             (1.0 - 2.0 * u).clamp(-1.0, 1.0).acos() * std::f64::consts::FRAC_1_PI
         } else {
@@ -180,7 +197,8 @@ impl Piece {
     fn eval(&self, tau: f64) -> f64 {
         let n = self.coeffs.len();
         let y = self.s_of(tau) * n as f64;
-        let i = (y.floor().max(0.0) as usize).min(n - 1);
+        // `as` saturates negatives to 0 and truncates (= floor for y ≥ 0) without a libm call.
+        let i = (y as usize).min(n - 1);
         let t = y - i as f64;
         let [c0, c1, c2, c3] = self.coeffs[i];
         c0 + t * (c1 + t * (c2 + t * c3))
@@ -234,15 +252,48 @@ fn clamped_spline(f: &[f64]) -> Vec<[f64; 4]> {
 #[derive(Clone, Debug)]
 struct PairTable {
     pieces: Vec<Piece>,
+    /// Uniform buckets over the table's range: the piece holding each bucket's left end, so
+    /// that finding the piece is O(1) however many pit edges there are.
+    buckets: Vec<usize>,
+    start: f64,
+    bucket_scale: f64,
 }
 
 impl PairTable {
+    /// `pieces` must be contiguous and sorted.
+    fn new(pieces: Vec<Piece>) -> Self {
+        let start = pieces[0].start;
+        let end = pieces[pieces.len() - 1].end;
+        let count = 4 * pieces.len();
+        let bucket_scale = count as f64 / (end - start);
+        let mut buckets = Vec::with_capacity(count);
+        let mut i = 0;
+        for b in 0..count {
+            let left = start + b as f64 / bucket_scale;
+            while i + 1 < pieces.len() && left >= pieces[i].end {
+                i += 1;
+            }
+            buckets.push(i);
+        }
+        Self {
+            pieces,
+            buckets,
+            start,
+            bucket_scale,
+        }
+    }
+
     #[inline]
     fn eval(&self, tau: f64) -> f64 {
         let last = self.pieces.len() - 1;
-        let mut i = 0;
+        let b = (((tau - self.start) * self.bucket_scale) as usize).min(self.buckets.len() - 1);
+        let mut i = self.buckets[b];
         while i < last && tau >= self.pieces[i].end {
             i += 1;
+        }
+        // Rounding of the bucket's left end can start one piece late.
+        if i > 0 && tau < self.pieces[i].start {
+            i -= 1;
         }
         self.pieces[i].eval(tau)
     }
@@ -296,6 +347,7 @@ pub struct MeshStiffnessTable {
     pitted: PairTable,
     teeth: u32,
     pitch: f64,
+    inv_pitch: f64,
     engagement: f64,
     /// Length of the first (one more pair in contact) part of each pitch, rad.
     extra_part: f64,
@@ -339,18 +391,18 @@ impl MeshStiffnessTable {
             }
         };
         let intervals = |len: f64, clustered: bool| {
-            let stretch = if clustered { PI } else { 1.0 };
-            (len * stretch / options.table_step).ceil() as usize
+            // A pitted piece, however short, spans a quarter wave of sqrt-type change in s:
+            // 12 intervals keep its cubic spline well below 1e-6 (4 gave 4e-6 on a 0.07° piece).
+            let (stretch, minimum) = if clustered { (PI, 12) } else { (1.0, 4) };
+            ((len * stretch / options.table_step).ceil() as usize).max(minimum)
         };
-        let healthy = PairTable {
-            pieces: vec![Piece::build(
-                lo,
-                hi,
-                false,
-                intervals(hi - lo, false),
-                |t| stiffness(&healthy_model, t),
-            )?],
-        };
+        let healthy = PairTable::new(vec![Piece::build(
+            lo,
+            hi,
+            false,
+            intervals(hi - lo, false),
+            |t| stiffness(&healthy_model, t),
+        )?]);
         let pitted = if layout.is_healthy() {
             healthy.clone()
         } else {
@@ -362,17 +414,26 @@ impl MeshStiffnessTable {
                 .collect();
             cuts.insert(0, lo);
             cuts.push(hi);
-            let mut pieces = Vec::with_capacity(cuts.len() - 1);
-            for w in cuts.windows(2) {
-                pieces.push(Piece::build(
-                    w[0],
-                    w[1],
-                    true,
-                    intervals(w[1] - w[0], true),
-                    |t| stiffness(&pitted_model, t),
-                )?);
+            let lengths: Vec<f64> = cuts.windows(2).map(|w| w[1] - w[0]).collect();
+            let mut pieces = Vec::with_capacity(lengths.len());
+            for (i, w) in cuts.windows(2).enumerate() {
+                // The neighbours' far edges are singular too (sqrt-type). Near this piece's
+                // ends the clustered intervals are ~π·h_s·sqrt(len·δ) wide at distance δ, so
+                // with a neighbour of length g the worst ratio of interval width to distance
+                // from that singularity is ~(π/2)·h_s·sqrt(len/g): bound it (crowded custom
+                // layouts; presets are unaffected).
+                let gap = [i.checked_sub(1), Some(i + 1)]
+                    .into_iter()
+                    .flatten()
+                    .filter_map(|j| lengths.get(j))
+                    .fold(f64::INFINITY, |a, &b| a.min(b));
+                let crowding = (8.0 * (lengths[i] / gap).sqrt()).ceil();
+                let n = intervals(lengths[i], true).max(crowding as usize);
+                pieces.push(Piece::build(w[0], w[1], true, n, |t| {
+                    stiffness(&pitted_model, t)
+                })?);
             }
-            PairTable { pieces }
+            PairTable::new(pieces)
         };
 
         let teeth = pair.params().pinion_teeth;
@@ -404,6 +465,7 @@ impl MeshStiffnessTable {
             pitted,
             teeth,
             pitch,
+            inv_pitch: 1.0 / pitch,
             engagement,
             extra_part,
             base_pairs,
@@ -481,13 +543,31 @@ impl MeshStiffnessTable {
     /// The pinion teeth in contact on `seg` and their local angles at `theta1`.
     #[inline]
     fn teeth_on(&self, seg: &ContactSegment, theta1: f64) -> impl Iterator<Item = (u32, f64)> {
-        let leading = (seg.index / self.segments_per_pitch) as u32;
+        // segments_per_pitch is 1 or 2: a shift, not an integer division, on the hot path.
+        let leading = (seg.index >> (self.segments_per_pitch - 1)) as u32;
+        self.teeth_led_by(leading, seg.pairs_in_contact, theta1)
+    }
+
+    /// Teeth `leading`, `leading − 1`, ... (`pairs` of them) and their local angles at `theta1`.
+    #[inline]
+    fn teeth_led_by(
+        &self,
+        leading: u32,
+        pairs: u32,
+        theta1: f64,
+    ) -> impl Iterator<Item = (u32, f64)> {
+        let x = theta1 - f64::from(leading) * self.pitch;
+        // Local angles of interest lie in [−margin, ε·p + margin] ⊂ (centre − π, centre + π).
         let centre = 0.5 * self.engagement;
-        (0..seg.pairs_in_contact).map(move |k| {
-            let tooth = (leading + self.teeth - k % self.teeth) % self.teeth;
-            let x = theta1 - f64::from(tooth) * self.pitch;
-            // Local angles of interest lie in [−margin, ε·p + margin] ⊂ (centre − π, centre + π).
-            (tooth, x - TAU * ((x - centre) / TAU).round())
+        let tau0 = x - TAU * floor((x - centre) * INV_TAU + 0.5);
+        (0..pairs).map(move |k| {
+            // k < pairs in contact ≤ 3 < z1.
+            let tooth = if leading >= k {
+                leading - k
+            } else {
+                leading + self.teeth - k
+            };
+            (tooth, tau0 + f64::from(k) * self.pitch)
         })
     }
 
@@ -503,9 +583,9 @@ impl MeshStiffnessTable {
 impl MeshStiffness for MeshStiffnessTable {
     fn segment_at(&self, theta1: f64) -> ContactSegment {
         let count = self.breakpoints.len();
-        let mut rev = (theta1 / TAU).floor();
+        let mut rev = floor(theta1 * INV_TAU);
         let r = theta1 - rev * TAU;
-        let j = ((r / self.pitch).floor().max(0.0) as usize).min(self.teeth as usize - 1);
+        let j = ((r * self.inv_pitch) as usize).min(self.teeth as usize - 1);
         let local = r - j as f64 * self.pitch;
         let mut index = j * self.segments_per_pitch
             + usize::from(self.segments_per_pitch == 2 && local >= self.extra_part);
@@ -551,6 +631,38 @@ impl MeshStiffness for MeshStiffnessTable {
             .map(|(tooth, tau)| self.pair_stiffness(tooth, tau))
             .sum()
     }
+
+    /// The value of `stiffness_on_segment(&segment_at(θ), θ)` up to rounding (the local angles
+    /// come from the reduced θ directly, and within an ulp of a breakpoint either side may be
+    /// taken), without building the segment's bounds: the fast path for output and plots.
+    #[inline]
+    fn mesh_stiffness(&self, theta1: f64) -> f64 {
+        let r = theta1 - floor(theta1 * INV_TAU) * TAU;
+        let j = ((r * self.inv_pitch) as usize).min(self.teeth as usize - 1);
+        let local = r - j as f64 * self.pitch;
+        let pairs = self.base_pairs + u32::from(self.extra_part > 0.0 && local < self.extra_part);
+        let leading = j as u32;
+        let mut sum = 0.0;
+        for k in 0..pairs {
+            let tooth = if leading >= k {
+                leading - k
+            } else {
+                leading + self.teeth - k
+            };
+            sum += self.pair_stiffness(tooth, local + f64::from(k) * self.pitch);
+        }
+        sum
+    }
+}
+
+const INV_TAU: f64 = 1.0 / TAU;
+
+/// ⌊x⌋ without a libm call (the baseline x86-64 target has no rounding instruction), for
+/// |x| < 2⁶³.
+#[inline]
+fn floor(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t > x { t - 1.0 } else { t }
 }
 
 fn validate_options(o: &TvmsOptions) -> Result<(), TvmsError> {
@@ -625,5 +737,20 @@ mod tests {
         // The jump at the exit of a tooth is the exiting pair's stiffness.
         let after = t.mesh_stiffness(s.end + 1e-12);
         assert!(before - after > 0.3 * before);
+    }
+
+    #[test]
+    fn mean_stiffness_is_the_revolution_average() {
+        let t = table(PittingLevel::Severe);
+        // Midpoint rule: each of the 36 jumps (≈ 2e8 N/m) costs at most jump·h/2 of the
+        // integral, i.e. a relative error below 36·2e8·h/(2·2π·4e8) ≈ 2.5e-6 for n = 360 000.
+        let n = 360_000;
+        let h = TAU / n as f64;
+        let avg = (0..n)
+            .map(|i| t.mesh_stiffness((i as f64 + 0.5) * h))
+            .sum::<f64>()
+            / n as f64;
+        let rel = ((t.mean_stiffness() - avg) / avg).abs();
+        assert!(rel < 5e-6, "{rel:e}");
     }
 }
