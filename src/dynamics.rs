@@ -149,9 +149,17 @@ pub struct DynamicsParams {
     pub gear_bearing_damping: f64,
     /// Mesh damping ratio ζ (c_m = 2ζ·sqrt(k̄·m_e)), dimensionless.
     pub mesh_damping_ratio: f64,
-    /// Largest internal RK4 step, s. The default 5 µs is h·ω_max ≈ 0.30 for the highest
-    /// natural frequency (≈ 9.7 kHz at the default parameters, [`crate::modal`]), about
-    /// 20 substeps per period of the fastest mode and 370 per mesh period.
+    /// Internal step, s (shortened to 1/32 of it next to pit edges). The default 5 µs is
+    /// h·ω_max ≈ 0.32 for the highest natural frequency (10.03 kHz at the default parameters
+    /// and k̄ = 4.237·10⁸ N/m, [`crate::modal`]), 20 steps per period of the fastest mode and
+    /// 370 per mesh period. Convergence study (severe pitting, first second at 51.2 kHz,
+    /// largest error over the run against a 4× finer step, relative to each quantity's
+    /// largest value, `examples/bench_dynamics.rs`): Butcher6 at 10 / 7.5 / 5 µs gives
+    /// 2.4·10⁻⁴ / 4.3·10⁻⁵ / 3.7·10⁻⁶ on ẏ1 (the most sensitive state) and 3.5·10⁻⁴ /
+    /// 6.2·10⁻⁵ / 5.4·10⁻⁶ on the accelerometer; RK4 at 5 µs 4.2·10⁻⁴ / 6.1·10⁻⁴. The sideband
+    /// test (510/570 Hz within 5 % of the exact Fourier amplitudes, lines 10⁻⁴ of the signal)
+    /// passes from Butcher6 at 5 µs or RK4 at 2.5 µs on; coarser steps leave numerical lines
+    /// of 10⁻³ of the mesh line at 480/600 Hz.
     pub max_step: f64,
     /// Accelerometer filter.
     pub sensor: SensorParams,
@@ -165,7 +173,8 @@ pub struct DynamicsParams {
 pub enum RungeKutta {
     /// Classic fourth-order method, 4 stages.
     Classic4,
-    /// Butcher's sixth-order method, 7 stages.
+    /// Butcher's sixth-order method, 7 stages (the default): ~2× the cost of an RK4 step and
+    /// ~100× more accurate at the default 5 µs.
     #[default]
     Butcher6,
 }
@@ -870,6 +879,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 break;
             }
             match self.substep(
+                self.params.method,
                 &mut grid.x,
                 (&mut grid.segment, &mut grid.window),
                 step,
@@ -891,6 +901,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         let mut t = grid.anchor_time + grid.steps as f64 * grid.step;
         while target > t {
             match self.substep(
+                self.params.method,
                 &mut x,
                 (&mut segment, &mut window),
                 target - t,
@@ -938,6 +949,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
     /// the step is taken as is rather than looping.
     fn substep(
         &self,
+        method: RungeKutta,
         x: &mut State,
         (segment, window): (&mut ContactSegment, &mut Window),
         len: f64,
@@ -945,7 +957,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         stats: &mut IntegratorStats,
     ) -> Substep {
         let mut trial = [0.0; STATE_LEN];
-        self.step(x, len, segment, &mut trial);
+        self.step(method, x, len, segment, &mut trial);
         let theta = trial[THETA1];
         let inside = theta < window.end && theta >= window.start;
         // NaN lands here too: it is accepted and reported by the caller's finiteness check.
@@ -958,7 +970,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
             *switches = 0;
             return Substep::Full;
         }
-        let tau = self.step_to_breakpoint(x, (segment, window), len, &trial, stats);
+        let tau = self.step_to_breakpoint(method, x, (segment, window), len, &trial, stats);
         if tau > 0.0 {
             stats.substeps += 1;
             stats.events += 1;
@@ -974,6 +986,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
     /// `segment` and `window` and returns τ.
     fn step_to_breakpoint(
         &self,
+        method: RungeKutta,
         x: &mut State,
         (segment, window): (&mut ContactSegment, &mut Window),
         len: f64,
@@ -998,7 +1011,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 if !(guess > lo && guess < hi) {
                     guess = 0.5 * (lo + hi);
                 }
-                self.step(x, guess, segment, &mut end_state);
+                self.step(method, x, guess, segment, &mut end_state);
                 stats.event_iterations += 1;
                 let g = end_state[THETA1] - target;
                 (t_prev, g_prev) = (t_cur, g_cur);
@@ -1098,9 +1111,16 @@ impl<S: MeshStiffness> GearDynamics<S> {
 
     /// One step of the configured Runge–Kutta method on the smooth branch of `segment`.
     #[inline(always)]
-    fn step(&self, x: &State, h: f64, segment: &ContactSegment, out: &mut State) {
+    fn step(
+        &self,
+        method: RungeKutta,
+        x: &State,
+        h: f64,
+        segment: &ContactSegment,
+        out: &mut State,
+    ) {
         let f = |y: &State, dy: &mut State| self.derivative(y, segment, dy);
-        match self.params.method {
+        match method {
             RungeKutta::Classic4 => rk4_step(x, h, f, out),
             RungeKutta::Butcher6 => butcher6_step(x, h, f, out),
         }
