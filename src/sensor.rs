@@ -9,18 +9,24 @@
 //! function of the mechanical state, and the steps split at the stiffness jumps, so the filter
 //! sees no jump inside a step).
 //!
-//! # Design (defaults: order 4, cutoff 10 kHz)
+//! # Design (defaults: order 8, cutoff 8 kHz)
 //! A Butterworth of order n, realised as a cascade of n/2 second-order sections
-//! `p̈ + (ω_c/Q_k) ṗ + ω_c² p = ω_c² u_k` (unit DC gain, Q_k = 1/(2 sin((2k−1)π/(2n)))).
-//! With n = 4 and f_c = 10 kHz:
-//! * passband: |H| = 1 − 2·10⁻⁸ at f_m = 540 Hz, 1 − 1.9·10⁻⁴ at 3f_m (1620 Hz... see
-//!   [`ButterworthLowPass::gain`] for exact values; the spectra divide by the known gain);
-//!   phase −8.1° at 540 Hz, −24.5° at 1620 Hz (about −2.613·f/f_c rad), i.e. a group delay of
-//!   ≈ 41.6 µs that only shifts the signal in time;
-//! * alias suppression for sampling at 51.2 kHz: everything that folds onto [0, 10 f_m]
-//!   comes from ≥ 45.8 kHz, attenuated ≥ 440× (−53 dB); the lines of the mesh family
-//!   (multiples of 30 Hz) can only receive aliases from ≥ 153.6 − 1.7 kHz (51 200·k ≡ 0 mod 30
-//!   needs k = 3), attenuated ≥ 5.3·10⁴× (−95 dB), on top of ÿ1's own 1/f decay.
+//! `p̈ + 2ζ_k ω_c ṗ + ω_c² p = ω_c² u_k` (unit DC gain, ζ_k = sin((2k−1)π/(2n))).
+//! The acceleration jumps are large against the low mesh line (≈ 5 m/s² harmonics near
+//! 51 kHz against 0.029 m/s² at f_m = 540 Hz), so the filter must be steep. With n = 8,
+//! f_c = 8 kHz:
+//! * passband: |H| = 1 to < 10⁻⁹ at f_m … 3f_m and 0.99907 at 10 f_m = 5.4 kHz; phase
+//!   −19.8° / −39.7° / −59.8° at 540 / 1080 / 1620 Hz (a group delay of ≈ 0.10 ms, which only
+//!   shifts the signal in time); spectra divide by the known gain ([`ButterworthLowPass::gain`]);
+//! * alias suppression for sampling at 51.2 kHz: −81 dB at the Nyquist frequency, −121 dB at
+//!   45.8 kHz (the lowest frequency that folds onto [0, 10 f_m]), −129 dB at 51.2 kHz; lines of
+//!   the mesh family (multiples of 30 Hz) can only receive aliases from ≥ 151.9 kHz
+//!   (−204 dB).
+//!
+//! Measured (tests/dynamics_spectrum.rs): healthy gear, lines at 480/510/570/600 Hz ≤ 6·10⁻⁸
+//! of the mesh line (point samples of ÿ1 show 2.3× and 2.8× the mesh line at 480/600 Hz);
+//! the previous design (order 4, 10 kHz, −57 dB at 51.2 kHz) left aliases of the mesh
+//! harmonics near 51.2 kHz of 10⁻² m/s² at 100, 440, 640 and 980 Hz.
 //!
 //! Order and cutoff are parameters ([`SensorParams`]); the order is even, 2 to
 //! [`MAX_FILTER_ORDER`].
@@ -42,8 +48,8 @@ pub struct SensorParams {
 impl Default for SensorParams {
     fn default() -> Self {
         Self {
-            cutoff: 10_000.0,
-            order: 4,
+            cutoff: 8_000.0,
+            order: 8,
         }
     }
 }
