@@ -93,10 +93,10 @@ fn main() -> Result<()> {
         "10 s at 51.2 kHz = {steps} communication steps, severe pitting, median of {runs} runs"
     );
     for (method, max_step) in [
-        (RungeKutta::Classic4, 5e-6),
-        (RungeKutta::Butcher6, 1e-5),
-        (RungeKutta::Butcher6, 7.5e-6),
         (RungeKutta::Butcher6, 5e-6),
+        (RungeKutta::Butcher6, 7.5e-6),
+        (RungeKutta::Classic4, 5e-6),
+        (RungeKutta::Classic4, 2.5e-6),
     ] {
         let mut times = Vec::with_capacity(runs);
         let mut cpu = Vec::with_capacity(runs);

@@ -26,15 +26,24 @@
 //! follows from [`MeshStiffness::segment_at`] alone. Inside every step all stages use the
 //! smooth branch of the segment the step started in.
 //!
+//! The pitted tooth's stiffness is continuous but has √-type edges where the contact crosses
+//! a pit edge (the pit width). [`GearDynamics::from_table`] passes those angles
+//! ([`pit_edge_angles`]) as smoothness breaks: steps end there as at a breakpoint, and
+//! within two steps' rotation of one the step is max_step/32. Without this the largest
+//! error over a run stops converging (halving the step gains 2.7× instead of 64×).
+//!
 //! The internal steps form a grid of their own, anchored at the start, at every breakpoint
-//! and at every change of the torques; grid times are `anchor + n·max_step` from a counter.
+//! and at every change of the torques or of the step length; grid times are
+//! `anchor + n·step` from a counter.
 //! Communication points do not cut that grid: `advance(h)` commits the grid steps that end
 //! by `t + h` and reaches `t + h` itself by a partial step from the last grid point, which is
 //! not committed. So with constant inputs the state at a time T does not depend on the
 //! communication steps that got there (up to the rounding of T itself), and setting the same
 //! torques again every step changes nothing. The system is autonomous within a
 //! communication step, so time is only a label. Same state + same inputs → bit-identical
-//! result; no allocation.
+//! result; no allocation. θ1 and θ2 are unreduced, so δ = r_b1·θ1 − r_b2·θ2 + … loses
+//! digits as the angles grow: after an hour at 30 Hz (θ1 ≈ 7·10⁵ rad) its rounding is
+//! ≈ 4·10⁻¹² m, 2·10⁻⁶ of the static δ.
 
 use crate::geometry::GearPair;
 use crate::sensor::{ButterworthLowPass, MAX_FILTER_ORDER, SensorError, SensorParams};
@@ -155,8 +164,8 @@ pub struct DynamicsParams {
     /// 370 per mesh period. Convergence study (severe pitting, first second at 51.2 kHz,
     /// largest error over the run against a 4× finer step, relative to each quantity's
     /// largest value, `examples/bench_dynamics.rs`): Butcher6 at 10 / 7.5 / 5 µs gives
-    /// 2.4·10⁻⁴ / 4.3·10⁻⁵ / 3.7·10⁻⁶ on ẏ1 (the most sensitive state) and 3.5·10⁻⁴ /
-    /// 6.2·10⁻⁵ / 5.4·10⁻⁶ on the accelerometer; RK4 at 5 µs 4.2·10⁻⁴ / 6.1·10⁻⁴. The sideband
+    /// 2.4·10⁻⁴ / 4.3·10⁻⁵ / 3.7·10⁻⁶ on ẏ1 (the most sensitive state), 2.2·10⁻⁵ / 1.9·10⁻⁶
+    /// on the accelerometer at 7.5 / 5 µs; RK4 at 5 / 2.5 µs 4.2·10⁻⁴ / 2.6·10⁻⁵ on ẏ1. The sideband
     /// test (510/570 Hz within 5 % of the exact Fourier amplitudes, lines 10⁻⁴ of the signal)
     /// passes from Butcher6 at 5 µs or RK4 at 2.5 µs on; coarser steps leave numerical lines
     /// of 10⁻³ of the mesh line at 480/600 Hz.
