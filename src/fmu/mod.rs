@@ -1,1 +1,497 @@
-//! FMI 2.0 binding of the gear model (filled in by the FMU issue).
+//! The gear pair as an FMI 2.0 co-simulation FMU: parameters, inputs and the dynamics behind
+//! the generic [`fmi_glue`] C API. The variable table in [`variables`] is the only list of
+//! FMU variables; `fmu-build` writes `modelDescription.xml` from it.
+//!
+//! Data path: parameters → [`GearPair`] + [`PitLayout`] → [`MeshStiffnessTable`] (built once,
+//! in `fmi2ExitInitializationMode`, and again only if a fixed parameter changed) →
+//! [`GearDynamics`] → `fmi2DoStep` → the cached [`DynamicsOutputs`] read by the getters.
+//!
+//! **Masses and inertias.** `pinion.mass`, `pinion.inertia`, `gear.mass`, `gear.inertia`
+//! start at the solid-annulus values (between pitch and bore radius, face width, density) of
+//! the default geometry. Until a user sets one of them, it *follows the geometry*: its value
+//! is re-derived from the current tooth number, module, bore radius, face width and density
+//! (so changing `module` alone gives consistent masses). Once set, the user's value is kept.
+
+mod variables;
+
+use std::sync::Arc;
+
+use fmi_glue::{
+    BaseUnit, DefaultExperiment, DisplayUnit, InitContext, Model, ModelError, StepError,
+    UnitDefinition, Variable,
+};
+
+use crate::dynamics::{
+    DynamicsError, DynamicsOutputs, DynamicsParams, DynamicsState, GearDynamics, MeshGeometry,
+    STEEL_DENSITY,
+};
+use crate::geometry::{GearPair, GearPairParams};
+use crate::pitting::{PitLayout, PitShape, PittingLevel};
+use crate::tvms::{ContactSegment, MeshStiffness, MeshStiffnessTable, TvmsOptions};
+
+pub use variables::{PITTING_LEVEL, vr};
+
+/// A shared, immutable stiffness table: the dynamics can be rebuilt (a tunable parameter
+/// changed, a state restored) without copying or rebuilding the table.
+#[derive(Clone, Debug)]
+pub struct SharedTable(pub Arc<MeshStiffnessTable>);
+
+impl MeshStiffness for SharedTable {
+    #[inline]
+    fn segment_at(&self, theta1: f64) -> ContactSegment {
+        self.0.segment_at(theta1)
+    }
+    #[inline]
+    fn stiffness_on_segment(&self, segment: &ContactSegment, theta1: f64) -> f64 {
+        self.0.stiffness_on_segment(segment, theta1)
+    }
+    #[inline]
+    fn mesh_stiffness(&self, theta1: f64) -> f64 {
+        self.0.mesh_stiffness(theta1)
+    }
+}
+
+/// Tables built for one parameter set, kept until a fixed parameter changes.
+#[derive(Clone, Debug)]
+struct Tables {
+    geometry: GearPairParams,
+    layout: PitLayout,
+    pair: GearPair,
+    table: SharedTable,
+    healthy_mean_stiffness: f64,
+}
+
+/// Index of each mass-like parameter in [`GearFmu::mass_set`].
+#[derive(Clone, Copy)]
+enum MassParam {
+    PinionMass = 0,
+    PinionInertia = 1,
+    GearMass = 2,
+    GearInertia = 3,
+}
+
+/// The gear FMU's model: everything one instance holds.
+#[derive(Clone, Debug)]
+pub struct GearFmu {
+    /// Input: accelerating torque on the pinion shaft, N·m.
+    pub pinion_tau: f64,
+    /// Input: accelerating torque on the gear shaft, N·m.
+    pub gear_tau: f64,
+    /// Geometry and material.
+    pub geometry: GearPairParams,
+    /// Density of both bodies, kg/m³ (enters the derived masses).
+    pub density: f64,
+    /// User values of pinion.mass, pinion.inertia, gear.mass, gear.inertia (see module docs).
+    mass_value: [f64; 4],
+    /// Whether each of them was set by the user (otherwise derived from the geometry).
+    mass_set: [bool; 4],
+    /// Bearings, damping, solver and sensor (masses in here are ignored; see `mass_value`).
+    pub dynamics: DynamicsParams,
+    /// `pitting.level` item value (0 healthy … 3 severe).
+    pub pitting_level: i32,
+    /// Preset pit shape u, a, b, depth.
+    pub pit_shape: PitShape,
+    /// Custom pit list (mm text, overrides the preset when not blank).
+    pub pitting_custom: String,
+    /// Initial pinion angle, rad.
+    pub pinion_phi_start: f64,
+    /// Initial pinion speed, rad/s.
+    pub pinion_w_start: f64,
+    tables: Option<Tables>,
+    model: Option<GearDynamics<SharedTable>>,
+    /// `mesh.damping_ratio` changed since the dynamics was built.
+    rebuild_dynamics: bool,
+    out: DynamicsOutputs,
+}
+
+impl Default for GearFmu {
+    fn default() -> Self {
+        let geometry = GearPairParams::default();
+        let dynamics = derived_dynamics(&geometry, STEEL_DENSITY);
+        GearFmu {
+            pinion_tau: 20.0,
+            gear_tau: -20.0 * 47.0 / 18.0,
+            geometry,
+            density: STEEL_DENSITY,
+            mass_value: [0.0; 4],
+            mass_set: [false; 4],
+            dynamics,
+            pitting_level: 0,
+            pit_shape: PitShape::default(),
+            pitting_custom: String::new(),
+            pinion_phi_start: 0.0,
+            pinion_w_start: 2.0 * std::f64::consts::PI * 30.0,
+            tables: None,
+            model: None,
+            rebuild_dynamics: false,
+            out: zero_outputs(),
+        }
+    }
+}
+
+fn zero_outputs() -> DynamicsOutputs {
+    DynamicsOutputs {
+        time: 0.0,
+        pinion_phi: 0.0,
+        pinion_w: 0.0,
+        gear_phi: 0.0,
+        gear_w: 0.0,
+        pinion_y: 0.0,
+        pinion_v_y: 0.0,
+        pinion_a_y: 0.0,
+        sensor_a_y: 0.0,
+        gear_y: 0.0,
+        gear_v_y: 0.0,
+        gear_a_y: 0.0,
+        mesh_force: 0.0,
+        mesh_stiffness: 0.0,
+        mesh_dte: 0.0,
+        pairs_in_contact: 0,
+    }
+}
+
+/// Default dynamics parameters for a geometry: annulus bodies between pitch and bore radius.
+fn derived_dynamics(g: &GearPairParams, density: f64) -> DynamicsParams {
+    let pitch = |z: u32| f64::from(z) * g.module / 2.0;
+    DynamicsParams::from_dimensions(
+        pitch(g.pinion_teeth),
+        g.pinion_bore_radius,
+        pitch(g.gear_teeth),
+        g.gear_bore_radius,
+        g.face_width,
+        density,
+    )
+}
+
+/// The FMU variable name of a parameter named by the physics crates.
+fn fmu_name(physics_name: &str) -> &str {
+    match physics_name {
+        "pinion_mass" => "pinion.mass",
+        "pinion_inertia" => "pinion.inertia",
+        "gear_mass" => "gear.mass",
+        "gear_inertia" => "gear.inertia",
+        "pinion_bearing_stiffness" => "pinion.bearing_stiffness",
+        "gear_bearing_stiffness" => "gear.bearing_stiffness",
+        "pinion_bearing_damping" => "pinion.bearing_damping",
+        "gear_bearing_damping" => "gear.bearing_damping",
+        "mesh_damping_ratio" => "mesh.damping_ratio",
+        "max_step" => "solver.max_step",
+        "pinion_phi_start" => "pinion.phi_start",
+        "pinion_w_start" => "pinion.w_start",
+        "pinion_torque" => "pinion.tau",
+        "gear_torque" => "gear.tau",
+        other => other,
+    }
+}
+
+fn dynamics_error(e: DynamicsError) -> ModelError {
+    ModelError::new(match e {
+        DynamicsError::InvalidParameter {
+            name,
+            value,
+            reason,
+        } => format!("parameter `{}` = {value}: {reason}", fmu_name(name)),
+        DynamicsError::Sensor(s) => format!("parameter `sensor.cutoff`/`sensor.order`: {s}"),
+        other => other.to_string(),
+    })
+}
+
+impl GearFmu {
+    /// Current value of a mass-like parameter: the user's, or derived from the geometry.
+    fn mass(&self, p: MassParam) -> f64 {
+        let i = p as usize;
+        if self.mass_set[i] {
+            return self.mass_value[i];
+        }
+        let d = derived_dynamics(&self.geometry, self.density);
+        match p {
+            MassParam::PinionMass => d.pinion_mass,
+            MassParam::PinionInertia => d.pinion_inertia,
+            MassParam::GearMass => d.gear_mass,
+            MassParam::GearInertia => d.gear_inertia,
+        }
+    }
+
+    fn set_mass(&mut self, p: MassParam, value: f64) {
+        self.mass_value[p as usize] = value;
+        self.mass_set[p as usize] = true;
+    }
+
+    /// The dynamics parameters in effect (masses resolved).
+    pub fn effective_dynamics(&self) -> DynamicsParams {
+        DynamicsParams {
+            pinion_mass: self.mass(MassParam::PinionMass),
+            pinion_inertia: self.mass(MassParam::PinionInertia),
+            gear_mass: self.mass(MassParam::GearMass),
+            gear_inertia: self.mass(MassParam::GearInertia),
+            ..self.dynamics
+        }
+    }
+
+    /// The pit layout the parameters describe (custom list if given, else the preset).
+    pub fn layout(&self) -> Result<PitLayout, ModelError> {
+        if !self.pitting_custom.trim().is_empty() {
+            return self
+                .pitting_custom
+                .parse::<PitLayout>()
+                .map_err(|e| ModelError::new(format!("parameter `pitting.custom`: {e}")));
+        }
+        let level = PittingLevel::ALL
+            .get(usize::try_from(self.pitting_level).unwrap_or(usize::MAX))
+            .copied()
+            .ok_or_else(|| {
+                ModelError::new(format!(
+                    "parameter `pitting.level` = {} is not an item",
+                    self.pitting_level
+                ))
+            })?;
+        Ok(PitLayout::preset(
+            level,
+            &self.pit_shape,
+            self.geometry.face_width,
+        ))
+    }
+
+    /// Builds (or reuses) the stiffness tables for the current fixed parameters.
+    fn ensure_tables(&mut self) -> Result<(), ModelError> {
+        let layout = self.layout()?;
+        if let Some(t) = &self.tables
+            && t.geometry == self.geometry
+            && t.layout == layout
+        {
+            return Ok(());
+        }
+        let pair = GearPair::new(self.geometry)
+            .map_err(|e| ModelError::new(format!("gear geometry: {e}")))?;
+        let options = TvmsOptions::default();
+        let pitting_source = if self.pitting_custom.trim().is_empty() {
+            "pitting.level with pitting.u/a/b/depth"
+        } else {
+            "pitting.custom"
+        };
+        let table = MeshStiffnessTable::build(&pair, &layout, &options)
+            .map_err(|e| ModelError::new(format!("{pitting_source}: {e}")))?;
+        let healthy_mean_stiffness = if layout.is_healthy() {
+            table.mean_stiffness()
+        } else {
+            MeshStiffnessTable::build(&pair, &PitLayout::healthy(), &options)
+                .map_err(|e| ModelError::new(format!("gear geometry: {e}")))?
+                .mean_stiffness()
+        };
+        self.tables = Some(Tables {
+            geometry: self.geometry,
+            layout,
+            pair,
+            table: SharedTable(Arc::new(table)),
+            healthy_mean_stiffness,
+        });
+        Ok(())
+    }
+
+    /// A dynamics model on the current tables and parameters (state at its initial rest).
+    fn new_dynamics(&self) -> Result<GearDynamics<SharedTable>, ModelError> {
+        let Some(t) = &self.tables else {
+            return Err(ModelError::new("stiffness tables are not built"));
+        };
+        let geometry = MeshGeometry {
+            pinion_base_radius: t.pair.pinion().base_radius(),
+            gear_base_radius: t.pair.gear().base_radius(),
+            pinion_teeth: t.pair.params().pinion_teeth,
+            gear_teeth: t.pair.params().gear_teeth,
+        };
+        GearDynamics::new(
+            geometry,
+            t.table.clone(),
+            t.healthy_mean_stiffness,
+            self.effective_dynamics(),
+        )
+        .map_err(dynamics_error)
+    }
+
+    /// The stiffness table in use (after initialization).
+    pub fn stiffness_table(&self) -> Option<&MeshStiffnessTable> {
+        self.tables.as_ref().map(|t| &*t.table.0)
+    }
+
+    /// The dynamics in use (after initialization).
+    pub fn gear_dynamics(&self) -> Option<&GearDynamics<SharedTable>> {
+        self.model.as_ref()
+    }
+
+    /// The outputs as last computed.
+    pub fn outputs(&self) -> &DynamicsOutputs {
+        &self.out
+    }
+}
+
+const fn unit(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> UnitDefinition {
+    UnitDefinition {
+        name,
+        base: BaseUnit {
+            kg,
+            m,
+            s,
+            a: 0,
+            k: 0,
+            mol: 0,
+            cd: 0,
+            rad,
+        },
+        display_units: &[],
+    }
+}
+
+impl Model for GearFmu {
+    const MODEL_NAME: &'static str = "PittedGearPair";
+    const MODEL_IDENTIFIER: &'static str = "PittedGearPair";
+    const DESCRIPTION: &'static str = "18/47 spur gear pair whose driving pinion has one pitted \
+        tooth: time-varying mesh stiffness by the potential energy method, 4-DOF \
+        (2 torsional + 2 translational) dynamics, torques in, angles, speeds and vibration out";
+    const VERSION: &'static str = env!("CARGO_PKG_VERSION");
+    const AUTHOR: &'static str = "PittedGearPair contributors";
+    const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
+        start_time: 0.0,
+        stop_time: 1.0,
+        step_size: 1.0 / 51200.0,
+    };
+    const UNITS: &'static [UnitDefinition] = &[
+        UnitDefinition {
+            display_units: &[DisplayUnit {
+                name: "deg",
+                factor: 180.0 / std::f64::consts::PI,
+                offset: 0.0,
+            }],
+            ..unit("rad", 0, 0, 0, 1)
+        },
+        UnitDefinition {
+            display_units: &[DisplayUnit {
+                name: "rpm",
+                factor: 30.0 / std::f64::consts::PI,
+                offset: 0.0,
+            }],
+            ..unit("rad/s", 0, 0, -1, 1)
+        },
+        UnitDefinition {
+            display_units: &[DisplayUnit {
+                name: "mm",
+                factor: 1e3,
+                offset: 0.0,
+            }],
+            ..unit("m", 0, 1, 0, 0)
+        },
+        unit("m/s", 0, 1, -1, 0),
+        unit("m/s2", 0, 1, -2, 0),
+        unit("N", 1, 1, -2, 0),
+        unit("N.m", 1, 2, -2, 0),
+        unit("N/m", 1, 0, -2, 0),
+        unit("N.s/m", 1, 0, -1, 0),
+        unit("kg", 1, 0, 0, 0),
+        unit("kg.m2", 1, 2, 0, 0),
+        unit("kg/m3", 1, -3, 0, 0),
+        unit("Pa", 1, -1, -2, 0),
+        unit("s", 0, 0, 1, 0),
+        unit("Hz", 0, 0, -1, 0),
+    ];
+    const DOCUMENTATION_HTML: &'static str = include_str!("documentation.html");
+
+    fn variables() -> &'static [Variable<Self>] {
+        &variables::VARIABLES
+    }
+
+    fn exit_initialization(&mut self, _ctx: &InitContext<'_>) -> Result<(), ModelError> {
+        self.ensure_tables()?;
+        let mut model = self.new_dynamics()?;
+        model
+            .initialize(
+                self.pinion_phi_start,
+                self.pinion_w_start,
+                self.pinion_tau,
+                self.gear_tau,
+            )
+            .map_err(dynamics_error)?;
+        self.out = model.outputs();
+        self.model = Some(model);
+        self.rebuild_dynamics = false;
+        Ok(())
+    }
+
+    fn do_step(&mut self, _time: f64, step: f64) -> Result<(), StepError> {
+        if self.rebuild_dynamics {
+            // A tunable parameter changed: same tables and state, new coefficients.
+            let state = self.model.as_ref().map(GearDynamics::state);
+            let mut fresh = self
+                .new_dynamics()
+                .map_err(|e| StepError::Error(e.message))?;
+            if let Some(s) = state {
+                fresh.set_state(&s);
+            }
+            self.model = Some(fresh);
+            self.rebuild_dynamics = false;
+        }
+        let Some(model) = self.model.as_mut() else {
+            return Err(StepError::Error("the model is not initialized".into()));
+        };
+        model
+            .set_torques(self.pinion_tau, self.gear_tau)
+            .map_err(|e| StepError::Error(dynamics_error(e).message))?;
+        match model.advance(step) {
+            Ok(()) => {}
+            Err(e @ DynamicsError::NonFinite { .. }) => {
+                return Err(StepError::Discard(e.to_string()));
+            }
+            Err(e) => return Err(StepError::Error(e.to_string())),
+        }
+        let out = model.outputs();
+        let all_finite = [
+            out.pinion_a_y,
+            out.sensor_a_y,
+            out.gear_a_y,
+            out.mesh_force,
+            out.mesh_stiffness,
+            out.mesh_dte,
+        ]
+        .iter()
+        .all(|x| x.is_finite());
+        if !all_finite {
+            return Err(StepError::Discard("an output became non-finite".into()));
+        }
+        self.out = out;
+        Ok(())
+    }
+
+    fn save_state(&self, out: &mut Vec<f64>) {
+        out.extend(self.mass_set.map(|b| f64::from(u8::from(b))));
+        match &self.model {
+            Some(m) => {
+                out.push(1.0);
+                out.extend(m.state().to_array());
+            }
+            None => out.push(0.0),
+        }
+    }
+
+    fn load_state(&mut self, state: &[f64]) -> Result<(), ModelError> {
+        let bad = || ModelError::new("gear model state has the wrong length");
+        let (flags, rest) = state.split_first_chunk::<4>().ok_or_else(bad)?;
+        self.mass_set = flags.map(|f| f != 0.0);
+        let (initialized, rest) = rest.split_first().ok_or_else(bad)?;
+        if *initialized == 0.0 {
+            if !rest.is_empty() {
+                return Err(bad());
+            }
+            self.model = None;
+            self.out = zero_outputs();
+            return Ok(());
+        }
+        let array: &[f64; DynamicsState::LEN] = rest.try_into().map_err(|_| bad())?;
+        self.ensure_tables()?;
+        let mut model = self.new_dynamics()?;
+        model.set_state(&DynamicsState::from_array(array));
+        self.out = model.outputs();
+        self.model = Some(model);
+        self.rebuild_dynamics = false;
+        Ok(())
+    }
+}
+
+fmi_glue::export_fmi2!(crate::fmu::GearFmu);

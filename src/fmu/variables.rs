@@ -1,0 +1,505 @@
+//! The gear FMU's variable table: the one list of its variables. Value reference = position.
+
+use fmi_glue::{EnumItem, EnumerationType, Variable};
+
+use super::{GearFmu, MassParam};
+
+/// `pitting.level`: the preset severity levels of [`crate::pitting::PittingLevel`].
+pub static PITTING_LEVEL: EnumerationType = EnumerationType {
+    name: "PittingLevel",
+    description: "preset pit layouts on pinion tooth 0",
+    items: &[
+        EnumItem {
+            name: "healthy",
+            value: 0,
+            description: "no pits",
+        },
+        EnumItem {
+            name: "slight",
+            value: 1,
+            description: "4 pits in layer 1 (centred at u)",
+        },
+        EnumItem {
+            name: "moderate",
+            value: 2,
+            description: "8 pits in layer 1, 4 in layer 2 (centred at u + 2b)",
+        },
+        EnumItem {
+            name: "severe",
+            value: 3,
+            description: "8 pits in layer 1, 8 in layer 2",
+        },
+    ],
+};
+
+/// Value references by name, for tests and hosts written in Rust.
+#[allow(missing_docs)]
+pub mod vr {
+    pub const PINION_TAU: u32 = 0;
+    pub const GEAR_TAU: u32 = 1;
+    pub const PINION_PHI: u32 = 2;
+    pub const PINION_W: u32 = 3;
+    pub const GEAR_PHI: u32 = 4;
+    pub const GEAR_W: u32 = 5;
+    pub const PINION_Y: u32 = 6;
+    pub const PINION_V_Y: u32 = 7;
+    pub const PINION_A_Y: u32 = 8;
+    pub const SENSOR_A_Y: u32 = 9;
+    pub const GEAR_Y: u32 = 10;
+    pub const GEAR_V_Y: u32 = 11;
+    pub const GEAR_A_Y: u32 = 12;
+    pub const MESH_FORCE: u32 = 13;
+    pub const MESH_STIFFNESS: u32 = 14;
+    pub const MESH_DTE: u32 = 15;
+    pub const MESH_PAIRS_IN_CONTACT: u32 = 16;
+    pub const PINION_TEETH: u32 = 17;
+    pub const GEAR_TEETH: u32 = 18;
+    pub const MODULE: u32 = 19;
+    pub const PRESSURE_ANGLE: u32 = 20;
+    pub const ADDENDUM_COEFFICIENT: u32 = 21;
+    pub const CLEARANCE_COEFFICIENT: u32 = 22;
+    pub const FACE_WIDTH: u32 = 23;
+    pub const YOUNGS_MODULUS: u32 = 24;
+    pub const POISSON_RATIO: u32 = 25;
+    pub const DENSITY: u32 = 26;
+    pub const PINION_BORE_RADIUS: u32 = 27;
+    pub const GEAR_BORE_RADIUS: u32 = 28;
+    pub const PINION_MASS: u32 = 29;
+    pub const PINION_INERTIA: u32 = 30;
+    pub const GEAR_MASS: u32 = 31;
+    pub const GEAR_INERTIA: u32 = 32;
+    pub const PINION_BEARING_STIFFNESS: u32 = 33;
+    pub const GEAR_BEARING_STIFFNESS: u32 = 34;
+    pub const PINION_BEARING_DAMPING: u32 = 35;
+    pub const GEAR_BEARING_DAMPING: u32 = 36;
+    pub const MESH_DAMPING_RATIO: u32 = 37;
+    pub const PITTING_LEVEL: u32 = 38;
+    pub const PITTING_U: u32 = 39;
+    pub const PITTING_A: u32 = 40;
+    pub const PITTING_B: u32 = 41;
+    pub const PITTING_DEPTH: u32 = 42;
+    pub const PITTING_CUSTOM: u32 = 43;
+    pub const PINION_PHI_START: u32 = 44;
+    pub const PINION_W_START: u32 = 45;
+    pub const SOLVER_MAX_STEP: u32 = 46;
+    pub const SENSOR_CUTOFF: u32 = 47;
+    pub const SENSOR_ORDER: u32 = 48;
+}
+
+type V = Variable<GearFmu>;
+
+fn teeth(z: i32) -> u32 {
+    u32::try_from(z).unwrap_or(0)
+}
+
+/// Appends the provenance note of the reconstructed Table 1 values to a description.
+macro_rules! concat_desc {
+    ($a:literal) => {
+        concat!($a, " (reconstructed default, see documentation)")
+    };
+}
+
+/// Every variable of the gear FMU, in value-reference order.
+pub static VARIABLES: [V; 49] = [
+    // Inputs.
+    V::real(
+        "pinion.tau",
+        "Accelerating torque on the pinion shaft (= -flange.tau, MSL convention)",
+        |m| m.pinion_tau,
+        Some(|m, x| m.pinion_tau = x),
+    )
+    .input()
+    .unit("N.m"),
+    V::real(
+        "gear.tau",
+        "Accelerating torque on the gear shaft (a load is negative; start balances pinion.tau)",
+        |m| m.gear_tau,
+        Some(|m, x| m.gear_tau = x),
+    )
+    .input()
+    .unit("N.m"),
+    // Outputs: computed from the internal states only (no direct feedthrough).
+    V::real(
+        "pinion.phi",
+        "Pinion angle (0 when pitted tooth 0 enters contact; unbounded)",
+        |m| m.out.pinion_phi,
+        None,
+    )
+    .output()
+    .unit("rad"),
+    V::real("pinion.w", "Pinion speed", |m| m.out.pinion_w, None)
+        .output()
+        .unit("rad/s")
+        .display_unit("rpm"),
+    V::real("gear.phi", "Gear angle", |m| m.out.gear_phi, None)
+        .output()
+        .unit("rad"),
+    V::real("gear.w", "Gear speed", |m| m.out.gear_w, None)
+        .output()
+        .unit("rad/s")
+        .display_unit("rpm"),
+    V::real(
+        "pinion.y",
+        "Pinion displacement on its bearing along the line of action",
+        |m| m.out.pinion_y,
+        None,
+    )
+    .output()
+    .unit("m"),
+    V::real("pinion.v_y", "Pinion velocity along the line of action", |m| m.out.pinion_v_y, None)
+        .output()
+        .unit("m/s"),
+    V::real(
+        "pinion.a_y",
+        "Pinion acceleration along the line of action (point value)",
+        |m| m.out.pinion_a_y,
+        None,
+    )
+    .output()
+    .unit("m/s2"),
+    V::real(
+        "sensor.a_y",
+        "Accelerometer signal: pinion.a_y behind the anti-aliasing Butterworth low-pass",
+        |m| m.out.sensor_a_y,
+        None,
+    )
+    .output()
+    .unit("m/s2"),
+    V::real("gear.y", "Gear displacement along the line of action", |m| m.out.gear_y, None)
+        .output()
+        .unit("m"),
+    V::real("gear.v_y", "Gear velocity along the line of action", |m| m.out.gear_v_y, None)
+        .output()
+        .unit("m/s"),
+    V::real("gear.a_y", "Gear acceleration along the line of action", |m| m.out.gear_a_y, None)
+        .output()
+        .unit("m/s2"),
+    V::real(
+        "mesh.force",
+        "Mesh force k*dte + c*d(dte)/dt (0 when the teeth separate)",
+        |m| m.out.mesh_force,
+        None,
+    )
+    .output()
+    .unit("N"),
+    V::real(
+        "mesh.stiffness",
+        "Time-varying mesh stiffness k(pinion.phi) from the potential energy method",
+        |m| m.out.mesh_stiffness,
+        None,
+    )
+    .output()
+    .unit("N/m"),
+    V::real(
+        "mesh.dte",
+        "Dynamic transmission error along the line of action",
+        |m| m.out.mesh_dte,
+        None,
+    )
+    .output()
+    .unit("m"),
+    V::integer(
+        "mesh.pairs_in_contact",
+        "Tooth pairs in contact",
+        |m| i32::try_from(m.out.pairs_in_contact).unwrap_or(i32::MAX),
+        None,
+    )
+    .output(),
+    // Geometry and material (fixed).
+    V::integer(
+        "pinion.teeth",
+        concat_desc!("Teeth of the driving, pitted pinion z1"),
+        |m| i32::try_from(m.geometry.pinion_teeth).unwrap_or(i32::MAX),
+        Some(|m, x| m.geometry.pinion_teeth = teeth(x)),
+    )
+    .parameter()
+    .min(1.0),
+    V::integer(
+        "gear.teeth",
+        concat_desc!("Teeth of the driven gear z2"),
+        |m| i32::try_from(m.geometry.gear_teeth).unwrap_or(i32::MAX),
+        Some(|m, x| m.geometry.gear_teeth = teeth(x)),
+    )
+    .parameter()
+    .min(1.0),
+    V::real(
+        "module",
+        concat_desc!("Module m"),
+        |m| m.geometry.module,
+        Some(|m, x| m.geometry.module = x),
+    )
+    .parameter()
+    .unit("m")
+    .display_unit("mm")
+    .min(0.0),
+    V::real(
+        "pressure_angle",
+        concat_desc!("Pressure angle alpha0"),
+        |m| m.geometry.pressure_angle,
+        Some(|m, x| m.geometry.pressure_angle = x),
+    )
+    .parameter()
+    .unit("rad")
+    .display_unit("deg")
+    .min(0.0)
+    .max(std::f64::consts::FRAC_PI_2),
+    V::real(
+        "addendum_coefficient",
+        concat_desc!("Addendum coefficient ha* (tip radius r + ha*·m)"),
+        |m| m.geometry.addendum_coefficient,
+        Some(|m, x| m.geometry.addendum_coefficient = x),
+    )
+    .parameter()
+    .min(0.0),
+    V::real(
+        "clearance_coefficient",
+        concat_desc!("Clearance coefficient c* (root radius r - (ha* + c*)·m)"),
+        |m| m.geometry.clearance_coefficient,
+        Some(|m, x| m.geometry.clearance_coefficient = x),
+    )
+    .parameter()
+    .min(0.0),
+    V::real(
+        "face_width",
+        concat_desc!("Face width L"),
+        |m| m.geometry.face_width,
+        Some(|m, x| m.geometry.face_width = x),
+    )
+    .parameter()
+    .unit("m")
+    .display_unit("mm")
+    .min(0.0),
+    V::real(
+        "youngs_modulus",
+        concat_desc!("Young's modulus E of both gears"),
+        |m| m.geometry.youngs_modulus,
+        Some(|m, x| m.geometry.youngs_modulus = x),
+    )
+    .parameter()
+    .unit("Pa")
+    .min(0.0),
+    V::real(
+        "poisson_ratio",
+        concat_desc!("Poisson's ratio nu of both gears"),
+        |m| m.geometry.poisson_ratio,
+        Some(|m, x| m.geometry.poisson_ratio = x),
+    )
+    .parameter()
+    .min(0.0)
+    .max(0.5),
+    V::real(
+        "density",
+        concat_desc!("Density of both bodies (enters masses and inertias that are not set)"),
+        |m| m.density,
+        Some(|m, x| m.density = x),
+    )
+    .parameter()
+    .unit("kg/m3")
+    .min(0.0),
+    V::real(
+        "pinion.bore_radius",
+        concat_desc!("Pinion hub bore radius (fillet-foundation term, derived inertia)"),
+        |m| m.geometry.pinion_bore_radius,
+        Some(|m, x| m.geometry.pinion_bore_radius = x),
+    )
+    .parameter()
+    .unit("m")
+    .display_unit("mm")
+    .min(0.0),
+    V::real(
+        "gear.bore_radius",
+        concat_desc!("Gear hub bore radius (fillet-foundation term, derived inertia)"),
+        |m| m.geometry.gear_bore_radius,
+        Some(|m, x| m.geometry.gear_bore_radius = x),
+    )
+    .parameter()
+    .unit("m")
+    .display_unit("mm")
+    .min(0.0),
+    // Bodies: derived from the geometry until set.
+    V::real(
+        "pinion.mass",
+        "Pinion mass m1; until set, the steel annulus between pitch and bore radius of the current geometry",
+        |m| m.mass(MassParam::PinionMass),
+        Some(|m, x| m.set_mass(MassParam::PinionMass, x)),
+    )
+    .parameter()
+    .unit("kg")
+    .min(0.0),
+    V::real(
+        "pinion.inertia",
+        "Pinion polar moment of inertia I1; until set, derived like pinion.mass",
+        |m| m.mass(MassParam::PinionInertia),
+        Some(|m, x| m.set_mass(MassParam::PinionInertia, x)),
+    )
+    .parameter()
+    .unit("kg.m2")
+    .min(0.0),
+    V::real(
+        "gear.mass",
+        "Gear mass m2; until set, derived like pinion.mass",
+        |m| m.mass(MassParam::GearMass),
+        Some(|m, x| m.set_mass(MassParam::GearMass, x)),
+    )
+    .parameter()
+    .unit("kg")
+    .min(0.0),
+    V::real(
+        "gear.inertia",
+        "Gear polar moment of inertia I2; until set, derived like pinion.mass",
+        |m| m.mass(MassParam::GearInertia),
+        Some(|m, x| m.set_mass(MassParam::GearInertia, x)),
+    )
+    .parameter()
+    .unit("kg.m2")
+    .min(0.0),
+    V::real(
+        "pinion.bearing_stiffness",
+        "Pinion bearing stiffness along the line of action (Meng et al. 2020)",
+        |m| m.dynamics.pinion_bearing_stiffness,
+        Some(|m, x| m.dynamics.pinion_bearing_stiffness = x),
+    )
+    .parameter()
+    .unit("N/m")
+    .min(0.0),
+    V::real(
+        "gear.bearing_stiffness",
+        "Gear bearing stiffness along the line of action (Meng et al. 2020)",
+        |m| m.dynamics.gear_bearing_stiffness,
+        Some(|m, x| m.dynamics.gear_bearing_stiffness = x),
+    )
+    .parameter()
+    .unit("N/m")
+    .min(0.0),
+    V::real(
+        "pinion.bearing_damping",
+        "Pinion bearing damping (Meng et al. 2020)",
+        |m| m.dynamics.pinion_bearing_damping,
+        Some(|m, x| m.dynamics.pinion_bearing_damping = x),
+    )
+    .parameter()
+    .unit("N.s/m")
+    .min(0.0),
+    V::real(
+        "gear.bearing_damping",
+        "Gear bearing damping (Meng et al. 2020)",
+        |m| m.dynamics.gear_bearing_damping,
+        Some(|m, x| m.dynamics.gear_bearing_damping = x),
+    )
+    .parameter()
+    .unit("N.s/m")
+    .min(0.0),
+    V::real(
+        "mesh.damping_ratio",
+        "Mesh damping ratio zeta: c_m = 2 zeta sqrt(mean healthy k * m_e); may change between steps",
+        |m| m.dynamics.mesh_damping_ratio,
+        Some(|m, x| {
+            m.dynamics.mesh_damping_ratio = x;
+            m.rebuild_dynamics = true;
+        }),
+    )
+    .tunable_parameter()
+    .min(0.0),
+    // Pitting of pinion tooth 0.
+    V::enumeration(
+        "pitting.level",
+        "Preset pit layout (ignored when pitting.custom is not blank)",
+        &PITTING_LEVEL,
+        |m| m.pitting_level,
+        Some(|m, x| m.pitting_level = x),
+    )
+    .parameter(),
+    V::real(
+        "pitting.u",
+        "Preset pits: centre height u of layer 1, along the tooth centre line from the base circle",
+        |m| m.pit_shape.u,
+        Some(|m, x| m.pit_shape.u = x),
+    )
+    .parameter()
+    .unit("m")
+    .display_unit("mm")
+    .min(0.0),
+    V::real(
+        "pitting.a",
+        "Preset pits: semi-axis a across the face width",
+        |m| m.pit_shape.a,
+        Some(|m, x| m.pit_shape.a = x),
+    )
+    .parameter()
+    .unit("m")
+    .display_unit("mm")
+    .min(0.0),
+    V::real(
+        "pitting.b",
+        "Preset pits: semi-axis b along the tooth height (layer 2 at u + 2b)",
+        |m| m.pit_shape.b,
+        Some(|m, x| m.pit_shape.b = x),
+    )
+    .parameter()
+    .unit("m")
+    .display_unit("mm")
+    .min(0.0),
+    V::real(
+        "pitting.depth",
+        "Preset pits: depth",
+        |m| m.pit_shape.depth,
+        Some(|m, x| m.pit_shape.depth = x),
+    )
+    .parameter()
+    .unit("m")
+    .display_unit("mm")
+    .min(0.0),
+    V::string(
+        "pitting.custom",
+        "Custom pit list overriding the preset: 'u,z,a,b,depth; ...' in mm (z across the face)",
+        |m| &m.pitting_custom,
+        Some(|m, x| m.pitting_custom = x.to_owned()),
+    )
+    .parameter(),
+    // Initial state.
+    V::real(
+        "pinion.phi_start",
+        "Pinion angle at the start time",
+        |m| m.pinion_phi_start,
+        Some(|m, x| m.pinion_phi_start = x),
+    )
+    .parameter()
+    .unit("rad"),
+    V::real(
+        "pinion.w_start",
+        "Pinion speed at the start time (gear speed follows from the ratio)",
+        |m| m.pinion_w_start,
+        Some(|m, x| m.pinion_w_start = x),
+    )
+    .parameter()
+    .unit("rad/s")
+    .display_unit("rpm"),
+    // Numerics and sensor.
+    V::real(
+        "solver.max_step",
+        "Largest internal RK4 substep (steps also split exactly at tooth entry/exit)",
+        |m| m.dynamics.max_step,
+        Some(|m, x| m.dynamics.max_step = x),
+    )
+    .parameter()
+    .unit("s")
+    .min(0.0),
+    V::real(
+        "sensor.cutoff",
+        "Accelerometer anti-aliasing Butterworth low-pass: -3 dB frequency",
+        |m| m.dynamics.sensor.cutoff,
+        Some(|m, x| m.dynamics.sensor.cutoff = x),
+    )
+    .parameter()
+    .unit("Hz")
+    .min(0.0),
+    V::integer(
+        "sensor.order",
+        "Accelerometer low-pass order (even, 2 to 8)",
+        |m| i32::try_from(m.dynamics.sensor.order).unwrap_or(i32::MAX),
+        Some(|m, x| m.dynamics.sensor.order = usize::try_from(x).unwrap_or(0)),
+    )
+    .parameter()
+    .min(2.0)
+    .max(8.0),
+];
