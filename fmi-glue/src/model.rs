@@ -120,6 +120,13 @@ pub trait Model: Default + Sized + 'static {
     /// The variable table; value reference = index.
     fn variables() -> &'static [Variable<Self>];
 
+    /// Value references of the inputs that output `output_vr` depends on directly, for
+    /// `<ModelStructure><Outputs dependencies>`. The default, no direct feedthrough (`""`),
+    /// fits models whose outputs are functions of their states; `None` means "all knowns".
+    fn output_dependencies(_output_vr: u32) -> Option<&'static [u32]> {
+        Some(&[])
+    }
+
     /// Ends initialization: validate parameters (the error names the parameter) and build
     /// whatever `do_step` needs.
     fn exit_initialization(&mut self, ctx: &InitContext<'_>) -> Result<(), ModelError>;

@@ -1,4 +1,40 @@
-//! FMU packager (filled in by the FMU issue).
+//! `cargo run --release -p fmu-build`: builds the gear cdylib, checks its exports and
+//! dependencies, and writes `target/fmu/PittedGearPair.fmu`.
+//!
+//! Options: `--skip-build` (pack an existing `target/release/libpitted_gear_pair.so`),
+//! `--print-model-description` (write the XML to stdout and exit).
+
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+use fmu_build::{Package, model_description, package};
+use pitted_gear_pair::fmu::GearFmu;
+
 fn main() -> anyhow::Result<()> {
-    anyhow::bail!("fmu-build: packaging is not implemented yet")
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "--print-model-description") {
+        print!("{}", model_description::<GearFmu>()?.to_xml()?);
+        return Ok(());
+    }
+    if let Some(bad) = args
+        .iter()
+        .find(|a| !matches!(a.as_str(), "--skip-build" | "--print-model-description"))
+    {
+        anyhow::bail!("unknown argument {bad}; use --skip-build or --print-model-description");
+    }
+    let workspace = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .context("fmu-build lives inside the workspace")?
+        .to_path_buf();
+    let target_dir = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace.join("target"));
+    let path = package::<GearFmu>(&Package {
+        cargo_package: "pitted-gear-pair".into(),
+        lib_name: "pitted_gear_pair".into(),
+        target_dir,
+        skip_build: args.iter().any(|a| a == "--skip-build"),
+    })?;
+    println!("{}", path.display());
+    Ok(())
 }
