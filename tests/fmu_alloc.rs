@@ -1,0 +1,78 @@
+//! `fmi2DoStep` (with the inputs set and all outputs read around it) allocates nothing when
+//! logging is off: a counting global allocator over 10 000 communication steps.
+
+#[path = "../fmi-glue/tests/support/mod.rs"]
+mod support;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use fmi_glue::guid;
+use pitted_gear_pair::fmu::{GearFmu, vr};
+use support::host::{OK, Slave};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    // Only this thread's allocations count (the test harness allocates on others).
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        if COUNTING.with(Cell::get) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        if COUNTING.with(Cell::get) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn do_step_allocates_nothing_with_logging_off() {
+    let api = api_in_process!(pitted_gear_pair::fmu);
+    let s = Slave::new(api, &guid::<GearFmu>(), false);
+    assert_eq!(s.set_integer(vr::PITTING_LEVEL, 3), OK);
+    assert_eq!(s.initialize(), OK);
+    let outputs: Vec<u32> = (vr::PINION_PHI..=vr::MESH_DTE).collect();
+    let mut values = vec![0.0; outputs.len()];
+    let inputs = [vr::PINION_TAU, vr::GEAR_TAU];
+    let h = 1.0 / 51200.0;
+    // Warm-up outside the count (nothing lazy should remain, but be fair to one-time work).
+    assert_eq!(s.step(0.0, h), OK);
+    let mut pairs = 0;
+    COUNTING.with(|c| c.set(true));
+    for i in 1..=10_000 {
+        let torque = [20.0 + (i as f64 * 1e-3).sin(), -52.0];
+        let st = unsafe {
+            (s.api.set_real)(s.c, inputs.as_ptr(), 2, torque.as_ptr())
+                | (s.api.do_step)(s.c, i as f64 * h, h, 1)
+                | (s.api.get_real)(s.c, outputs.as_ptr(), outputs.len(), values.as_mut_ptr())
+                | (s.api.get_integer)(s.c, &vr::MESH_PAIRS_IN_CONTACT, 1, &mut pairs)
+        };
+        assert_eq!(st, OK);
+    }
+    COUNTING.with(|c| c.set(false));
+    assert_eq!(ALLOCATIONS.load(Ordering::Relaxed), 0);
+    assert!(values.iter().all(|x| x.is_finite()));
+    // The counter does count: an allocation on this thread is seen.
+    COUNTING.with(|c| c.set(true));
+    let v = std::hint::black_box(vec![1u8; 10]);
+    COUNTING.with(|c| c.set(false));
+    drop(v);
+    assert_eq!(ALLOCATIONS.load(Ordering::Relaxed), 1);
+}

@@ -1,0 +1,120 @@
+//! The built cdylib as a foreign host sees it: `dlopen`, `dlsym` of all 34 functions, a full
+//! life cycle, and exactly the 34 `fmi2` exports (nm).
+
+#[path = "../fmi-glue/tests/support/mod.rs"]
+mod support;
+
+use std::ffi::CString;
+use std::path::PathBuf;
+
+use fmi_glue::guid;
+use pitted_gear_pair::fmu::{GearFmu, vr};
+use support::host::{Api, OK, SYMBOLS, Slave};
+
+/// `target/<profile>/libpitted_gear_pair.so`, built by cargo together with this test.
+fn cdylib() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let dir = exe.parent().unwrap().parent().unwrap();
+    let so = dir.join("libpitted_gear_pair.so");
+    assert!(so.is_file(), "{} missing", so.display());
+    so
+}
+
+struct Library(*mut libc::c_void);
+
+impl Library {
+    fn open() -> Library {
+        let path = CString::new(cdylib().to_str().unwrap()).unwrap();
+        let h = unsafe { libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+        assert!(!h.is_null(), "dlopen failed");
+        Library(h)
+    }
+    fn api(&self) -> Api {
+        unsafe { Api::from_lookup(|name| libc::dlsym(self.0, name.as_ptr())) }
+            .unwrap_or_else(|missing| panic!("{missing} is not exported"))
+    }
+}
+
+impl Drop for Library {
+    fn drop(&mut self) {
+        assert_eq!(unsafe { libc::dlclose(self.0) }, 0);
+    }
+}
+
+fn lifecycle(api: Api) -> Vec<u64> {
+    let s = Slave::new(api, &guid::<GearFmu>(), false);
+    assert_eq!(s.set_integer(vr::PITTING_LEVEL, 2), OK);
+    assert_eq!(s.set_real(vr::PINION_PHI_START, 0.25), OK);
+    assert_eq!(s.setup(0.0, Some(0.01)), OK);
+    assert_eq!(unsafe { (api.enter_initialization_mode)(s.c) }, OK);
+    assert_eq!(s.set_real(vr::PINION_TAU, 25.0), OK);
+    assert_eq!(unsafe { (api.exit_initialization_mode)(s.c) }, OK);
+    let mut bits = Vec::new();
+    let h = 1e-3;
+    for i in 0..10 {
+        assert_eq!(s.step(i as f64 * h, h), OK);
+        bits.extend(
+            s.reals(&[vr::PINION_PHI, vr::SENSOR_A_Y, vr::MESH_STIFFNESS])
+                .iter()
+                .map(|x| x.to_bits()),
+        );
+    }
+    let blob = s.serialize();
+    assert!(blob.len() > 100);
+    assert!((s.last_successful_time() - 10.0 * h).abs() < 1e-15);
+    assert_eq!(unsafe { (api.terminate)(s.c) }, OK);
+    assert_eq!(unsafe { (api.reset)(s.c) }, OK);
+    bits
+}
+
+#[test]
+fn a_foreign_host_runs_a_full_life_cycle() {
+    let lib = Library::open();
+    let api = lib.api();
+    let platform = unsafe { std::ffi::CStr::from_ptr((api.get_types_platform)()) };
+    assert_eq!(platform.to_str().unwrap(), "default");
+    let foreign = lifecycle(api);
+    // The same binary code in-process gives the same bits.
+    assert_eq!(lifecycle(api), foreign, "deterministic");
+    let in_process = lifecycle(api_in_process!(pitted_gear_pair::fmu));
+    assert_eq!(
+        lifecycle(api_in_process!(pitted_gear_pair::fmu)),
+        in_process,
+        "deterministic"
+    );
+    // The same source compiled into another binary agrees to rounding; the last bits may
+    // differ (different inlining / constant folding), so compare with a tolerance.
+    for (f, p) in foreign.iter().zip(&in_process) {
+        let (f, p) = (f64::from_bits(*f), f64::from_bits(*p));
+        assert!((f - p).abs() <= 1e-9 * p.abs().max(1e-6), "{f} vs {p}");
+    }
+    // A wrong GUID is refused with a reason.
+    let log = Slave::try_new(api, "x", "{wrong}", false).err().unwrap();
+    assert!(log[0].message.contains("does not match"));
+}
+
+#[test]
+fn exactly_the_34_fmi2_functions_are_exported() {
+    let out = std::process::Command::new("nm")
+        .args(["-D", "--defined-only"])
+        .arg(cdylib())
+        .output()
+        .expect("nm (binutils) is needed for this test");
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut fmi: Vec<&str> = Vec::new();
+    for line in text.lines() {
+        let f: Vec<&str> = line.split_whitespace().collect();
+        let (kind, name) = (f[f.len() - 2], f[f.len() - 1]);
+        if name.starts_with("fmi2") {
+            assert_eq!(kind, "T", "{line}");
+            fmi.push(name);
+        } else {
+            assert!(!matches!(kind, "T" | "D" | "B"), "unexpected export {line}");
+        }
+    }
+    fmi.sort_unstable();
+    let mut expected = SYMBOLS.to_vec();
+    expected.sort_unstable();
+    assert_eq!(fmi, expected);
+}
