@@ -177,6 +177,25 @@ fn a_serialized_state_continues_bit_exactly_in_a_fresh_instance() {
 }
 
 #[test]
+fn tables_are_built_once_and_reused_when_the_parameters_are_unchanged() {
+    let s = slave();
+    assert_eq!(s.initialize(), OK);
+    let before = model(&s).stiffness_table().unwrap() as *const _;
+    let blob = s.serialize();
+    run(&s, 0.0, 10);
+    assert_eq!(s.restore(&blob), OK);
+    let after = model(&s).stiffness_table().unwrap() as *const _;
+    assert_eq!(before, after, "same parameters: the table is not rebuilt");
+    // A snapshot with other fixed parameters rebuilds.
+    let other = slave();
+    assert_eq!(other.set_integer(vr::PITTING_LEVEL, 1), OK);
+    assert_eq!(other.initialize(), OK);
+    assert_eq!(s.restore(&other.serialize()), OK);
+    assert_eq!(model(&s).layout().unwrap().pits().len(), 4);
+    assert_ne!(model(&s).stiffness_table().unwrap() as *const _, before);
+}
+
+#[test]
 fn two_instances_are_independent() {
     let healthy = slave();
     let severe = slave();

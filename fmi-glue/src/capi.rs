@@ -812,6 +812,15 @@ pub unsafe fn state_of<M: Model>(c: Component) -> State {
     unsafe { (*c.cast::<Instance<M>>()).state }
 }
 
+/// In-process access to an instance (tests, benchmarks).
+///
+/// # Safety
+/// `c` is a live instance of `M` and no FMI call runs concurrently.
+pub unsafe fn instance_of<'a, M: Model>(c: Component) -> &'a Instance<M> {
+    // SAFETY: per contract.
+    unsafe { &*c.cast::<Instance<M>>() }
+}
+
 /// In-process access to an instance's model (tests, benchmarks).
 ///
 /// # Safety

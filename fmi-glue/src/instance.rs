@@ -165,6 +165,11 @@ impl<M: Model> Instance<M> {
         self.time
     }
 
+    /// The decoded `fmuResourceLocation`, if the host gave a usable `file:` URI.
+    pub fn resource_dir(&self) -> Option<&std::path::Path> {
+        self.resource_dir.as_deref()
+    }
+
     fn enabled(&self, category: Category) -> bool {
         self.categories[category as usize] || self.categories[LOG_ALL]
     }

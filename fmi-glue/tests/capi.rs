@@ -50,6 +50,16 @@ fn glue_masks_match_the_transcribed_spec_table() {
 }
 
 #[test]
+fn the_resource_location_is_decoded() {
+    let s = slave();
+    let inst = unsafe { fmi_glue::capi::instance_of::<Oscillator>(s.c) };
+    assert_eq!(
+        inst.resource_dir(),
+        Some(std::path::Path::new("/tmp/some dir/resources"))
+    );
+}
+
+#[test]
 fn platform_and_version() {
     let a = api();
     let s = |p: *const c_char| {

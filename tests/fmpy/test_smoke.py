@@ -92,3 +92,44 @@ def test_start_values_in_display_units_and_pitting(fmu):
     phi, k = result["pinion.phi"], result["mesh.stiffness"]
     reference = engine_stiffness(phi, level="severe")
     assert (np.abs(k - reference) / reference).max() <= 1e-12
+
+
+def test_serialized_state_continues_exactly_in_a_fresh_instance(fmu, tmp_path):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    unzip = extract(fmu, unzipdir=str(tmp_path / "unzipped with space"))
+    md = read_model_description(unzip)
+    vrs = {v.name: v.valueReference for v in md.modelVariables}
+    out = [vrs[n] for n in ("pinion.phi", "pinion.w", "sensor.a_y", "mesh.force")]
+
+    def slave(name):
+        s = FMU2Slave(guid=md.guid, unzipDirectory=unzip,
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        s.instantiate()
+        return s
+
+    h = 1e-4
+    a = slave("a")
+    a.setupExperiment(startTime=0.0)
+    a.enterInitializationMode()
+    a.exitInitializationMode()
+    for i in range(100):
+        a.doStep(i * h, h)
+    blob = a.serializeFMUstate(a.getFMUstate())
+    reference = []
+    for i in range(100, 200):
+        a.doStep(i * h, h)
+        reference.append(a.getReal(out))
+    a.terminate()
+    a.freeInstance()
+
+    b = slave("b")  # never initialized
+    b.setFMUstate(b.deSerializeFMUstate(blob))
+    continued = []
+    for i in range(100, 200):
+        b.doStep(i * h, h)
+        continued.append(b.getReal(out))
+    b.terminate()
+    b.freeInstance()
+    assert continued == reference

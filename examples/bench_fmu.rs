@@ -1,0 +1,84 @@
+//! Medians of the FMU's costs through its C API, in-process: `fmi2ExitInitializationMode`
+//! (TVMS tables + dynamics, healthy and severe) and 1 s of the paper scenario in
+//! communication steps of 1/51200 s (set inputs, `fmi2DoStep`, get all outputs).
+//!
+//! ```text
+//! cargo run --release --example bench_fmu
+//! ```
+
+use std::ffi::{CString, c_char, c_int, c_void};
+use std::time::Instant;
+
+use pitted_gear_pair::fmu::{self as fmu, GearFmu, vr};
+
+fn median(mut xs: Vec<f64>) -> f64 {
+    xs.sort_by(f64::total_cmp);
+    xs[xs.len() / 2]
+}
+
+fn instantiate() -> *mut c_void {
+    let guid = CString::new(fmi_glue::guid::<GearFmu>()).unwrap();
+    let callbacks = fmi_glue::CallbackFunctions {
+        logger: None,
+        allocate_memory: None,
+        free_memory: None,
+        step_finished: None,
+        component_environment: std::ptr::null_mut(),
+    };
+    let c = unsafe {
+        fmu::fmi2Instantiate(
+            c"bench".as_ptr(),
+            1,
+            guid.as_ptr(),
+            std::ptr::null::<c_char>(),
+            &callbacks,
+            0,
+            0,
+        )
+    };
+    assert!(!c.is_null());
+    c
+}
+
+fn main() {
+    let reps = 7;
+    for (label, level) in [("healthy", 0), ("severe", 3)] {
+        let mut init = Vec::new();
+        let mut run = Vec::new();
+        for _ in 0..reps {
+            let c = instantiate();
+            unsafe {
+                assert_eq!(
+                    fmu::fmi2SetInteger(c, &vr::PITTING_LEVEL, 1, &(level as c_int)),
+                    0
+                );
+                assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
+                assert_eq!(fmu::fmi2EnterInitializationMode(c), 0);
+                let t = Instant::now();
+                assert_eq!(fmu::fmi2ExitInitializationMode(c), 0);
+                init.push(t.elapsed().as_secs_f64());
+                let outputs: Vec<u32> = (vr::PINION_PHI..=vr::MESH_DTE).collect();
+                let mut values = vec![0.0; outputs.len()];
+                let inputs = [vr::PINION_TAU, vr::GEAR_TAU];
+                let torques = [20.0, -20.0 * 47.0 / 18.0];
+                let h = 1.0 / 51200.0;
+                let t = Instant::now();
+                for i in 0..51200 {
+                    let s = fmu::fmi2SetReal(c, inputs.as_ptr(), 2, torques.as_ptr())
+                        | fmu::fmi2DoStep(c, i as f64 * h, h, 1)
+                        | fmu::fmi2GetReal(c, outputs.as_ptr(), outputs.len(), values.as_mut_ptr());
+                    assert_eq!(s, 0);
+                }
+                run.push(t.elapsed().as_secs_f64());
+                fmu::fmi2FreeInstance(c);
+            }
+        }
+        println!(
+            "{label:8}: exit initialization median {:.2} ms; 1 s at 51.2 kHz median {:.1} ms \
+             ({:.2} µs per communication step), {reps} runs",
+            median(init) * 1e3,
+            median(run.clone()) * 1e3,
+            median(run) / 51200.0 * 1e6
+        );
+    }
+}
