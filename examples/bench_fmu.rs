@@ -45,6 +45,7 @@ fn main() {
     for (label, level) in [("healthy", 0), ("severe", 3)] {
         let mut init = Vec::new();
         let mut run = Vec::new();
+        let mut raw = Vec::new();
         for _ in 0..reps {
             let c = instantiate();
             unsafe {
@@ -70,15 +71,28 @@ fn main() {
                     assert_eq!(s, 0);
                 }
                 run.push(t.elapsed().as_secs_f64());
+                // The same dynamics driven directly, without the C API around it.
+                let mut model = fmi_glue::capi::model_of::<GearFmu>(c)
+                    .gear_dynamics()
+                    .unwrap()
+                    .clone();
+                let t = Instant::now();
+                for _ in 0..51200 {
+                    model.set_torques(torques[0], torques[1]).unwrap();
+                    model.advance(h).unwrap();
+                    std::hint::black_box(model.outputs());
+                }
+                raw.push(t.elapsed().as_secs_f64());
                 fmu::fmi2FreeInstance(c);
             }
         }
         println!(
             "{label:8}: exit initialization median {:.2} ms; 1 s at 51.2 kHz median {:.1} ms \
-             ({:.2} µs per communication step), {reps} runs",
+             ({:.2} µs per communication step; GearDynamics alone {:.1} ms), {reps} runs",
             median(init) * 1e3,
             median(run.clone()) * 1e3,
-            median(run) / 51200.0 * 1e6
+            median(run) / 51200.0 * 1e6,
+            median(raw) * 1e3,
         );
     }
 }
