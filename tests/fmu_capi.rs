@@ -121,6 +121,13 @@ fn masses_follow_the_geometry_until_set() {
     assert_eq!(s.setup(0.0, None), OK);
     assert_eq!(unsafe { (s.api.enter_initialization_mode)(s.c) }, OK);
     let m1 = s.real(vr::PINION_MASS);
+    let pair = pitted_gear_pair::geometry::GearPair::new(Default::default()).unwrap();
+    let physics = pitted_gear_pair::dynamics::DynamicsParams::from_geometry(&pair, 7850.0);
+    assert_eq!(
+        m1, physics.pinion_mass,
+        "the dynamics' own annulus defaults"
+    );
+    assert_eq!(s.real(vr::GEAR_INERTIA), physics.gear_inertia);
     assert!((m1 - 0.3784).abs() < 1e-4, "annulus mass {m1}");
     assert_eq!(s.set_real(vr::FACE_WIDTH, 0.04), OK);
     assert!(

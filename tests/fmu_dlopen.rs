@@ -11,11 +11,12 @@ use fmi_glue::guid;
 use pitted_gear_pair::fmu::{GearFmu, vr};
 use support::host::{Api, OK, SYMBOLS, Slave};
 
-/// `target/<profile>/libpitted_gear_pair.so`, built by cargo together with this test.
+/// `target/<profile>/deps/libpitted_gear_pair.so`: the cdylib cargo builds in the same
+/// compilation as the rlib this test links (the copy one level up may come from another
+/// profile, e.g. a plain `cargo build`).
 fn cdylib() -> PathBuf {
     let exe = std::env::current_exe().unwrap();
-    let dir = exe.parent().unwrap().parent().unwrap();
-    let so = dir.join("libpitted_gear_pair.so");
+    let so = exe.parent().unwrap().join("libpitted_gear_pair.so");
     assert!(so.is_file(), "{} missing", so.display());
     so
 }
@@ -82,12 +83,7 @@ fn a_foreign_host_runs_a_full_life_cycle() {
         in_process,
         "deterministic"
     );
-    // The same source compiled into another binary agrees to rounding; the last bits may
-    // differ (different inlining / constant folding), so compare with a tolerance.
-    for (f, p) in foreign.iter().zip(&in_process) {
-        let (f, p) = (f64::from_bits(*f), f64::from_bits(*p));
-        assert!((f - p).abs() <= 1e-9 * p.abs().max(1e-6), "{f} vs {p}");
-    }
+    assert_eq!(foreign, in_process, "the same compiled code gives the same bits");
     // A wrong GUID is refused with a reason.
     let log = Slave::try_new(api, "x", "{wrong}", false).err().unwrap();
     assert!(log[0].message.contains("does not match"));

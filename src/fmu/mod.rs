@@ -23,7 +23,7 @@ use fmi_glue::{
 
 use crate::dynamics::{
     DynamicsError, DynamicsOutputs, DynamicsParams, DynamicsState, GearDynamics, MeshGeometry,
-    STEEL_DENSITY,
+    STEEL_DENSITY, pit_edge_angles,
 };
 use crate::geometry::{GearPair, GearPairParams};
 use crate::pitting::{PitLayout, PitShape, PittingLevel};
@@ -299,12 +299,14 @@ impl GearFmu {
             pinion_teeth: t.pair.params().pinion_teeth,
             gear_teeth: t.pair.params().gear_teeth,
         };
+        // Steps also split where the contact crosses a pit edge (√-type kinks of k).
         GearDynamics::new(
             geometry,
             t.table.clone(),
             t.healthy_mean_stiffness,
             self.effective_dynamics(),
         )
+        .and_then(|d| d.with_smoothness_breaks(&pit_edge_angles(&t.table.0)))
         .map_err(dynamics_error)
     }
 
