@@ -1,4 +1,4 @@
-//! Medians of the FMU's costs through its C API, in-process: `fmi2ExitInitializationMode`
+//! Medians (thread CPU time) of the FMU's costs through its C API, in-process: `fmi2ExitInitializationMode`
 //! (TVMS tables + dynamics, healthy and severe) and 1 s of the paper scenario in
 //! communication steps of 1/51200 s (set inputs, `fmi2DoStep`, get all outputs).
 //!
@@ -7,7 +7,16 @@
 //! ```
 
 use std::ffi::{CString, c_char, c_int, c_void};
-use std::time::Instant;
+
+/// CPU time of this thread, s: robust against other processes sharing the cores.
+fn cpu_time() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
 
 use pitted_gear_pair::fmu::{self as fmu, GearFmu, vr};
 
@@ -55,34 +64,34 @@ fn main() {
                 );
                 assert_eq!(fmu::fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), 0);
                 assert_eq!(fmu::fmi2EnterInitializationMode(c), 0);
-                let t = Instant::now();
+                let t = cpu_time();
                 assert_eq!(fmu::fmi2ExitInitializationMode(c), 0);
-                init.push(t.elapsed().as_secs_f64());
+                init.push(cpu_time() - t);
                 let outputs: Vec<u32> = (vr::PINION_PHI..=vr::MESH_DTE).collect();
                 let mut values = vec![0.0; outputs.len()];
                 let inputs = [vr::PINION_TAU, vr::GEAR_TAU];
                 let torques = [20.0, -20.0 * 47.0 / 18.0];
                 let h = 1.0 / 51200.0;
-                let t = Instant::now();
+                let t = cpu_time();
                 for i in 0..51200 {
                     let s = fmu::fmi2SetReal(c, inputs.as_ptr(), 2, torques.as_ptr())
                         | fmu::fmi2DoStep(c, i as f64 * h, h, 1)
                         | fmu::fmi2GetReal(c, outputs.as_ptr(), outputs.len(), values.as_mut_ptr());
                     assert_eq!(s, 0);
                 }
-                run.push(t.elapsed().as_secs_f64());
+                run.push(cpu_time() - t);
                 // The same dynamics driven directly, without the C API around it.
                 let mut model = fmi_glue::capi::model_of::<GearFmu>(c)
                     .gear_dynamics()
                     .unwrap()
                     .clone();
-                let t = Instant::now();
+                let t = cpu_time();
                 for _ in 0..51200 {
                     model.set_torques(torques[0], torques[1]).unwrap();
                     model.advance(h).unwrap();
                     std::hint::black_box(model.outputs());
                 }
-                raw.push(t.elapsed().as_secs_f64());
+                raw.push(cpu_time() - t);
                 fmu::fmi2FreeInstance(c);
             }
         }

@@ -83,7 +83,10 @@ fn a_foreign_host_runs_a_full_life_cycle() {
         in_process,
         "deterministic"
     );
-    assert_eq!(foreign, in_process, "the same compiled code gives the same bits");
+    assert_eq!(
+        foreign, in_process,
+        "the same compiled code gives the same bits"
+    );
     // A wrong GUID is refused with a reason.
     let log = Slave::try_new(api, "x", "{wrong}", false).err().unwrap();
     assert!(log[0].message.contains("does not match"));
