@@ -477,7 +477,7 @@ pub static VARIABLES: [V; 49] = [
     // Numerics and sensor.
     V::real(
         "solver.max_step",
-        "Largest internal RK4 substep (steps also split exactly at tooth entry/exit)",
+        "Internal Runge-Kutta step (steps also end exactly at tooth entry/exit)",
         |m| m.dynamics.max_step,
         Some(|m, x| m.dynamics.max_step = x),
     )
