@@ -178,3 +178,10 @@ def test_capability_flags(md):
     assert cs.canSerializeFMUstate
     assert cs.canNotUseMemoryManagementFunctions
     assert md.defaultExperiment is not None and md.defaultExperiment.stepSize is not None
+
+
+def test_the_readme_interface_table_matches_the_model_description(fmu_file):
+    script = Path(__file__).resolve().parents[2] / "scripts" / "interface_table.py"
+    readme = script.parents[1] / "README.md"
+    r = run([sys.executable, script, fmu_file, "--check", readme])
+    assert r.returncode == 0, r.stdout + r.stderr
