@@ -62,7 +62,9 @@ def test_fmutool_check_reports_no_problem(fmu_file):
     r = run([VENV_BIN / "fmutool", "-input", fmu_file, "-check"])
     out = r.stdout + r.stderr
     assert r.returncode == 0, out
-    assert "ERROR" not in out.upper().replace("0 ERROR", ""), out
+    problems = [line for line in out.splitlines() if not line.startswith("INFO ")]
+    assert not problems, out
+    assert "No semantic error" in out, out
 
 
 def test_exactly_the_34_fmi2_functions_are_exported(so_file):

@@ -10,9 +10,13 @@ from fmpy import instantiate_fmu
 
 from gearfmu import real_outputs, relative_deviation, simulate
 
-H = 1e-4
-STOP = 0.2
-PAUSE = 0.1
+# A binary-exact grid: every communication point start + n*H is exact in floating point, so the
+# interrupted and the uninterrupted run make bit-identical doStep calls and any difference comes
+# from the saved state alone (with H = 1e-4 the grids differ in the last bits, which the stiff
+# mesh turns into ~1e-12 differences by itself).
+H = 2.0**-13  # 122 us
+PAUSE = 800 * H  # 0.098 s
+STOP = 1600 * H  # 0.195 s
 # a non-default scenario, so that a continuation which forgot the parameters would differ
 START_VALUES = {"pitting.level": 3, "pinion.w_start": 2 * np.pi * 25, "mesh.damping_ratio": 0.05}
 

@@ -109,7 +109,7 @@ def test_a_guid_mismatch_fails_instantiation_cleanly(unzipdir, md):
 def test_an_fmu_extracted_under_a_path_with_spaces(fmu_file, unzipdir, md, tmp_path):
     target = tmp_path / "gear models" / "pitted pair (v1)"
     target.mkdir(parents=True)
-    spaced = extract(str(fmu_file), str(target))
+    spaced = str(extract(str(fmu_file), str(target)))
     assert " " in spaced
     names = real_outputs(md)
     here = simulate(spaced, md, stop_time=0.02, output_interval=H, output=names)
