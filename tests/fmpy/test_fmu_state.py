@@ -4,6 +4,8 @@ Each continuation must equal the uninterrupted run (1e-12 relative)."""
 
 from __future__ import annotations
 
+from contextlib import contextmanager
+
 import numpy as np
 import pytest
 from fmpy import instantiate_fmu
@@ -32,13 +34,19 @@ def uninterrupted(unzipdir, md, names):
                     output=names)
 
 
-def first_half(unzipdir, md, names, fmu):
-    """Run until PAUSE on `fmu` and leave it initialized (not terminated)."""
-    return simulate(
-        unzipdir, md, fmu_instance=fmu, start_values=START_VALUES, stop_time=STOP,
-        output_interval=H, output=names, terminate=False,
-        step_finished=lambda time, recorder: time < PAUSE - H / 2,
-    )
+@contextmanager
+def paused(unzipdir, md, names):
+    """A new instance run until PAUSE and left initialized (not terminated), with the result of
+    that first part; freed on exit."""
+    fmu = instantiate_fmu(unzipdir, md)
+    try:
+        yield fmu, simulate(
+            unzipdir, md, fmu_instance=fmu, start_values=START_VALUES, stop_time=STOP,
+            output_interval=H, output=names, terminate=False,
+            step_finished=lambda time, recorder: time < PAUSE - H / 2,
+        )
+    finally:
+        fmu.freeInstance()
 
 
 def assert_continues(uninterrupted, first, second, names):
@@ -56,40 +64,28 @@ def assert_continues(uninterrupted, first, second, names):
 
 
 def test_pause_and_continue(unzipdir, md, names, uninterrupted):
-    fmu = instantiate_fmu(unzipdir, md)
-    try:
-        first = first_half(unzipdir, md, names, fmu)
+    with paused(unzipdir, md, names) as (fmu, first):
         second = simulate(unzipdir, md, fmu_instance=fmu, start_time=PAUSE, stop_time=STOP,
                           output_interval=H, output=names, initialize=False)
-    finally:
-        fmu.freeInstance()
     assert_continues(uninterrupted, first, second, names)
 
 
 def test_get_state_terminate_set_state_continue(unzipdir, md, names, uninterrupted):
-    fmu = instantiate_fmu(unzipdir, md)
-    try:
-        first = first_half(unzipdir, md, names, fmu)
+    with paused(unzipdir, md, names) as (fmu, first):
         state = fmu.getFMUState()
         fmu.terminate()
         second = simulate(unzipdir, md, fmu_instance=fmu, start_time=PAUSE, stop_time=STOP,
                           output_interval=H, output=names, fmu_state=state)
         fmu.freeFMUState(state)
-    finally:
-        fmu.freeInstance()
     assert_continues(uninterrupted, first, second, names)
 
 
 def test_serialize_deserialize_into_a_fresh_instance(unzipdir, md, names, uninterrupted):
-    fmu = instantiate_fmu(unzipdir, md)
-    try:
-        first = first_half(unzipdir, md, names, fmu)
+    with paused(unzipdir, md, names) as (fmu, first):
         state = fmu.getFMUState()
         blob = fmu.serializeFMUState(state)
         fmu.freeFMUState(state)
         fmu.terminate()
-    finally:
-        fmu.freeInstance()
     assert isinstance(blob, bytes) and len(blob) > 0
     # simulate_fmu instantiates a new, never initialized instance and sets the blob into it
     second = simulate(unzipdir, md, start_time=PAUSE, stop_time=STOP, output_interval=H,
@@ -99,11 +95,7 @@ def test_serialize_deserialize_into_a_fresh_instance(unzipdir, md, names, uninte
 
 def test_a_state_can_be_restored_more_than_once(unzipdir, md, names):
     # rollback master: take a state, step, roll back, step again: the same result both times
-    fmu = instantiate_fmu(unzipdir, md)
-    try:
-        simulate(unzipdir, md, fmu_instance=fmu, start_values=START_VALUES, stop_time=STOP,
-                 output_interval=H, terminate=False,
-                 step_finished=lambda time, recorder: time < PAUSE - H / 2)
+    with paused(unzipdir, md, names) as (fmu, _):
         state = fmu.getFMUState()
         runs = []
         for _ in range(2):
@@ -112,7 +104,5 @@ def test_a_state_can_be_restored_more_than_once(unzipdir, md, names):
                                  stop_time=PAUSE + 0.02, output_interval=H, output=names,
                                  initialize=False, terminate=False))
         fmu.freeFMUState(state)
-    finally:
-        fmu.freeInstance()
     for name in names:
         np.testing.assert_array_equal(runs[0][name], runs[1][name], err_msg=name)
