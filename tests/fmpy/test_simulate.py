@@ -131,12 +131,24 @@ def test_an_unknown_start_value_name_is_rejected(unzipdir, md):
     "name, value",
     [("module", -0.0035), ("face_width", 0.0), ("youngs_modulus", -2.06e11), ("pitting.u", 0.05)],
 )
-def test_a_bad_parameter_fails_initialization_with_the_fmus_message(unzipdir, md, name, value):
+def test_a_bad_parameter_fails_initialization_with_the_fmus_message(
+    unzipdir, md, variables, name, value
+):
     sink = LogSink()
     with pytest.raises(FMICallException) as err:
         simulate(unzipdir, md, start_values={name: value}, stop_time=0.01, output_interval=H,
                  logger=sink, debug_logging=True)
-    assert err.value.function == "fmi2ExitInitializationMode"
+    # A value outside the declared [min, max] may be refused as soon as it is set (still
+    # inside simulate_fmu's initialization); any other bad value must fail when initialization
+    # ends, where the FMU checks the parameters together.
+    v = variables[name]
+    declared_out_of_range = (v.min is not None and value < float(v.min)) or (
+        v.max is not None and value > float(v.max)
+    )
+    allowed = {"fmi2ExitInitializationMode"}
+    if declared_out_of_range:
+        allowed |= {"fmi2SetReal", "fmi2SetInteger"}
+    assert err.value.function in allowed, str(err.value)
     assert err.value.status == 3
     errors = [r for r in sink.records if r.status >= 3]
     assert any(name in r.message for r in errors), sink.text()

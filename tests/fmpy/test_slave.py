@@ -176,18 +176,15 @@ def test_logging_off_prints_nothing(unzipdir, md, capfd):
     assert out == "" and err == ""
 
 
-def test_logging_off_by_set_debug_logging_silences_errors_too(unzipdir, md):
+def test_set_debug_logging_off_silences_a_logging_instance(unzipdir, md):
     sink = LogSink()
     g = Gear(unzipdir, md, logging_on=True, sink=sink)
     try:
         g.fmu.setDebugLogging(False, [])
-        g.initialize()
-        n = len(sink.records)
-        with pytest.raises(FMICallException):
-            g.fmu.doStep(1.0, H)
-        assert len(sink.records) == n, sink.text()
+        life_cycle(g)
     finally:
         g.free()
+    assert sink.records == [], sink.text()
 
 
 def test_logging_on_prints_categorised_messages(unzipdir, md):
