@@ -50,6 +50,17 @@ const V2: usize = 7;
 /// Default maximum internal step, s (see [`DynamicsParams::max_step`]).
 pub const DEFAULT_MAX_STEP: f64 = 5.0e-6;
 
+/// Most integrator steps (substeps, breakpoint trials and secant iterates) one
+/// [`GearDynamics::advance`] may take, ≈ 42 s of simulated time at [`DEFAULT_MAX_STEP`]. Without
+/// it a host passing `h = 1e10 s`, `max_step = 1e-300 s` or a torque of 1e12 N·m (the pinion
+/// then crosses ~10⁸ breakpoints per step) would hang in a single call.
+pub const MAX_STEPS_PER_ADVANCE: u64 = 1 << 23;
+
+/// Most tooth entry/exit breakpoints one [`GearDynamics::advance`] may cross, ≈ 15 s of
+/// simulated time at the default 30 Hz (two per mesh period); each costs a root search, so
+/// this bounds the runaway-speed case much tighter than [`MAX_STEPS_PER_ADVANCE`] would.
+pub const MAX_BREAKPOINTS_PER_ADVANCE: u64 = 1 << 14;
+
 /// What the dynamics needs of the gear geometry: base radii and tooth numbers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MeshGeometry {
@@ -234,6 +245,22 @@ pub enum DynamicsError {
         /// Requested step, s.
         step: f64,
     },
+    /// The step would take more than [`MAX_STEPS_PER_ADVANCE`] integrator steps (a huge `h`,
+    /// a tiny `max_step`) or cross more than [`MAX_BREAKPOINTS_PER_ADVANCE`] breakpoints (a
+    /// runaway speed); the state before the step is kept.
+    #[error(
+        "the step from t = {time} s (h = {step} s) needs more than {MAX_STEPS_PER_ADVANCE} \
+         integrator steps (max_step = {max_step} s) or crosses more than \
+         {MAX_BREAKPOINTS_PER_ADVANCE} tooth breakpoints; use shorter communication steps"
+    )]
+    TooManySteps {
+        /// Time at the start of the refused step, s.
+        time: f64,
+        /// Requested step, s.
+        step: f64,
+        /// The largest internal step in effect, s.
+        max_step: f64,
+    },
 }
 
 fn positive(name: &'static str, value: f64) -> Result<(), DynamicsError> {
@@ -385,6 +412,14 @@ pub struct DynamicsOutputs {
     pub mesh_dte: f64,
     /// Tooth pairs in contact at θ1.
     pub pairs_in_contact: u32,
+}
+
+/// How [`GearDynamics::integrate`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Integration {
+    Done,
+    NonFinite,
+    OverBudget,
 }
 
 /// Counters of the integrator's work (not part of the state).
@@ -649,22 +684,48 @@ impl<S: MeshStiffness> GearDynamics<S> {
             return Err(DynamicsError::InvalidStep(h));
         }
         let start_time = self.time;
-        let saved = (self.x, self.segment, self.stats);
-        if self.integrate(h) {
-            self.time = start_time + h;
-            Ok(())
-        } else {
-            (self.x, self.segment, self.stats) = saved;
-            Err(DynamicsError::NonFinite {
+        let max_step = self.params.max_step;
+        let error = if h / max_step > MAX_STEPS_PER_ADVANCE as f64 {
+            // Refused before any work: the equal substeps alone exceed the budget.
+            Some(DynamicsError::TooManySteps {
                 time: start_time,
                 step: h,
+                max_step,
             })
+        } else {
+            let saved = (self.x, self.segment, self.stats);
+            let outcome = self.integrate(h);
+            if outcome != Integration::Done {
+                (self.x, self.segment, self.stats) = saved;
+            }
+            match outcome {
+                Integration::Done => None,
+                Integration::NonFinite => Some(DynamicsError::NonFinite {
+                    time: start_time,
+                    step: h,
+                }),
+                Integration::OverBudget => Some(DynamicsError::TooManySteps {
+                    time: start_time,
+                    step: h,
+                    max_step,
+                }),
+            }
+        };
+        match error {
+            None => {
+                self.time = start_time + h;
+                Ok(())
+            }
+            Some(e) => Err(e),
         }
     }
 
-    /// Integrates the state over `h`; false if it became non-finite.
-    fn integrate(&mut self, h: f64) -> bool {
+    /// Integrates the state over `h`.
+    fn integrate(&mut self, h: f64) -> Integration {
         let max_step = self.params.max_step;
+        let events_before = self.stats.event_iterations;
+        let crossings_before = self.stats.events;
+        let mut trials: u64 = 0;
         let mut remaining = h;
         // Zero-length segment switches in a row: only possible if θ1 dithers on a breakpoint
         // (ω1 ≈ 0 there); after a few the substep is taken as is rather than looping.
@@ -676,11 +737,17 @@ impl<S: MeshStiffness> GearDynamics<S> {
             let n = n as u64;
             let mut done = 0;
             while done < n {
+                if trials + (self.stats.event_iterations - events_before) > MAX_STEPS_PER_ADVANCE
+                    || self.stats.events - crossings_before > MAX_BREAKPOINTS_PER_ADVANCE
+                {
+                    return Integration::OverBudget;
+                }
                 let mut trial = [0.0; STATE_LEN];
                 self.step(&self.x, hs, &self.segment, &mut trial);
+                trials += 1;
                 let theta = trial[THETA1];
                 if !theta.is_finite() {
-                    return false;
+                    return Integration::NonFinite;
                 }
                 let inside = theta < self.segment.end && theta >= self.segment.start;
                 if inside || switches >= 4 {
@@ -703,14 +770,18 @@ impl<S: MeshStiffness> GearDynamics<S> {
                     switches += 1;
                 }
                 if !self.x.iter().all(|v| v.is_finite()) {
-                    return false;
+                    return Integration::NonFinite;
                 }
                 remaining -= done as f64 * hs + tau;
                 continue 'pass;
             }
             break;
         }
-        self.x.iter().all(|v| v.is_finite())
+        if self.x.iter().all(|v| v.is_finite()) {
+            Integration::Done
+        } else {
+            Integration::NonFinite
+        }
     }
 
     /// Replaces the substep `hs` (whose end state `trial` left the current segment) by a step
