@@ -31,6 +31,11 @@ use crate::tvms::{ContactSegment, MeshStiffness, MeshStiffnessTable, TvmsOptions
 
 pub use variables::{PITTING_LEVEL, vr};
 
+/// Most pits a `pitting.custom` list may hold. The table build costs time proportional to the
+/// pit count (300 pits took seconds in `fmi2ExitInitializationMode`, so a long list would hang
+/// the host); the presets use at most 16.
+pub const MAX_CUSTOM_PITS: usize = 64;
+
 /// A shared, immutable stiffness table: the dynamics can be rebuilt (a tunable parameter
 /// changed, a state restored) without copying or rebuilding the table.
 #[derive(Clone, Debug)]
@@ -231,10 +236,17 @@ impl GearFmu {
     /// The pit layout the parameters describe (custom list if given, else the preset).
     pub fn layout(&self) -> Result<PitLayout, ModelError> {
         if !self.pitting_custom.trim().is_empty() {
-            return self
+            let layout = self
                 .pitting_custom
                 .parse::<PitLayout>()
-                .map_err(|e| ModelError::new(format!("parameter `pitting.custom`: {e}")));
+                .map_err(|e| ModelError::new(format!("parameter `pitting.custom`: {e}")))?;
+            if layout.pits().len() > MAX_CUSTOM_PITS {
+                return Err(ModelError::new(format!(
+                    "parameter `pitting.custom`: {} pits, at most {MAX_CUSTOM_PITS} are accepted",
+                    layout.pits().len()
+                )));
+            }
+            return Ok(layout);
         }
         let level = PittingLevel::ALL
             .get(usize::try_from(self.pitting_level).unwrap_or(usize::MAX))
