@@ -26,8 +26,8 @@ use crate::dynamics::{
     STEEL_DENSITY,
 };
 use crate::geometry::{GearPair, GearPairParams};
-use crate::pitting::{PitLayout, PitShape, PittingLevel};
-use crate::tvms::{ContactSegment, MeshStiffness, MeshStiffnessTable, TvmsOptions};
+use crate::pitting::{PitError, PitLayout, PitQuantity, PitShape, PittingLevel};
+use crate::tvms::{ContactSegment, MeshStiffness, MeshStiffnessTable, TvmsError, TvmsOptions};
 
 pub use variables::{PITTING_LEVEL, vr};
 
@@ -189,6 +189,23 @@ fn fmu_name(physics_name: &str) -> &str {
     }
 }
 
+/// The preset parameter a pit error of a preset layout points at (the preset places z itself,
+/// so a pit crossing the face edge is too wide: `pitting.a`).
+fn preset_pit_parameter(e: &PitError) -> &'static str {
+    let quantity = match e {
+        PitError::Invalid { quantity, .. }
+        | PitError::OutsideActiveFlank { quantity, .. }
+        | PitError::CrossesFaceEdge { quantity, .. } => *quantity,
+        PitError::TooDeep { .. } => PitQuantity::Depth,
+    };
+    match quantity {
+        PitQuantity::CenterHeight => "pitting.u",
+        PitQuantity::CenterWidthPosition | PitQuantity::SemiAxisWidth => "pitting.a",
+        PitQuantity::SemiAxisHeight => "pitting.b",
+        PitQuantity::Depth => "pitting.depth",
+    }
+}
+
 fn dynamics_error(e: DynamicsError) -> ModelError {
     ModelError::new(match e {
         DynamicsError::InvalidParameter {
@@ -281,8 +298,16 @@ impl GearFmu {
         } else {
             "pitting.custom"
         };
-        let table = MeshStiffnessTable::build(&pair, &layout, &options)
-            .map_err(|e| ModelError::new(format!("{pitting_source}: {e}")))?;
+        let table = MeshStiffnessTable::build(&pair, &layout, &options).map_err(|e| {
+            match (&e, self.pitting_custom.trim().is_empty()) {
+                (TvmsError::Pit(pit), true) => ModelError::new(format!(
+                    "parameter `{}` (preset pitting.level = {}): {e}",
+                    preset_pit_parameter(pit),
+                    self.pitting_level
+                )),
+                _ => ModelError::new(format!("{pitting_source}: {e}")),
+            }
+        })?;
         let healthy_mean_stiffness = if layout.is_healthy() {
             table.mean_stiffness()
         } else {
@@ -305,6 +330,14 @@ impl GearFmu {
         let Some(t) = &self.tables else {
             return Err(ModelError::new("stiffness tables are not built"));
         };
+        if self.mass_set.contains(&false) && !(self.density.is_finite() && self.density > 0.0) {
+            // Otherwise the error would name the derived pinion.mass, which the user never set.
+            return Err(ModelError::new(format!(
+                "parameter `density` = {}: must be finite and positive (it gives the masses and \
+                 inertias that are not set)",
+                self.density
+            )));
+        }
         let geometry = MeshGeometry {
             pinion_base_radius: t.pair.pinion().base_radius(),
             gear_base_radius: t.pair.gear().base_radius(),
