@@ -1,0 +1,239 @@
+//! Invalid parameter sets through the C API: each is accepted by fmi2SetXXX (it lies inside
+//! the declared min/max) but makes fmi2ExitInitializationMode return fmi2Error with a message
+//! naming the parameter; the outputs stay finite, and after fmi2Reset the same instance
+//! initializes with the defaults. Non-finite values are refused already when set, naming the
+//! variable.
+
+#[path = "../fmi-glue/tests/support/mod.rs"]
+mod support;
+
+use fmi_glue::{Access, Model, guid};
+use pitted_gear_pair::fmu::{GearFmu, vr};
+use support::host::{Api, ERROR, OK, Slave};
+
+fn api() -> Api {
+    api_in_process!(pitted_gear_pair::fmu)
+}
+
+fn slave() -> Slave {
+    Slave::new(api(), &guid::<GearFmu>(), false)
+}
+
+/// One setting: a real, an integer or a string parameter.
+#[derive(Clone, Copy)]
+enum Set {
+    R(u32, f64),
+    I(u32, i32),
+    S(u32, &'static str),
+}
+
+fn apply(s: &Slave, set: Set) -> i32 {
+    match set {
+        Set::R(v, x) => s.set_real(v, x),
+        Set::I(v, x) => s.set_integer(v, x),
+        Set::S(v, x) => s.set_string(v, x),
+    }
+}
+
+use Set::{I, R, S};
+
+/// (parameter settings, the name the error must contain). The expected names come from the
+/// issue's list of kinds; the values are chosen against the default 18/47, m = 3.5 mm pair
+/// (pitch radii 31.5/82.25 mm, root radius of the pinion 27.1 mm, face width 20 mm, active
+/// pinion flank roughly 0.5 to 4.5 mm above the base circle along the centre line).
+const CASES: &[(&[Set], &str)] = &[
+    // Geometry that does not mesh, undercuts or is out of range.
+    (&[I(vr::PINION_TEETH, 4)], "pinion.teeth"),
+    (&[I(vr::GEAR_TEETH, 10_001)], "gear.teeth"),
+    (&[I(vr::PINION_TEETH, 12)], "pinion.teeth"), // undercut by the rack (z < 17.1)
+    (
+        &[R(vr::GEAR_BORE_RADIUS, 0.005), I(vr::GEAR_TEETH, 9)],
+        "gear.teeth",
+    ),
+    (&[R(vr::MODULE, 0.0)], "module"),
+    (&[R(vr::PRESSURE_ANGLE, 0.0)], "pressure_angle"),
+    (&[R(vr::PRESSURE_ANGLE, 1.0)], "pressure_angle"),
+    (&[R(vr::ADDENDUM_COEFFICIENT, 0.0)], "addendum_coefficient"),
+    (&[R(vr::ADDENDUM_COEFFICIENT, 0.3)], "addendum_coefficient"), // contact ratio < 1
+    (&[R(vr::ADDENDUM_COEFFICIENT, 3.0)], "addendum_coefficient"),
+    (&[R(vr::FACE_WIDTH, 0.0)], "face_width"),
+    (&[R(vr::YOUNGS_MODULUS, 0.0)], "youngs_modulus"),
+    (&[R(vr::POISSON_RATIO, 0.5)], "poisson_ratio"),
+    (&[R(vr::PINION_BORE_RADIUS, 0.0)], "pinion.bore_radius"),
+    (&[R(vr::PINION_BORE_RADIUS, 0.03)], "pinion.bore_radius"), // beyond the root circle
+    (&[R(vr::GEAR_BORE_RADIUS, 0.1)], "gear.bore_radius"),
+    // Non-positive masses and stiffnesses, bad numerics and sensor.
+    (&[R(vr::PINION_MASS, 0.0)], "pinion.mass"),
+    (&[R(vr::PINION_INERTIA, 0.0)], "pinion.inertia"),
+    (&[R(vr::GEAR_MASS, 0.0)], "gear.mass"),
+    (&[R(vr::GEAR_INERTIA, 0.0)], "gear.inertia"),
+    (&[R(vr::DENSITY, 0.0)], "density"),
+    (
+        &[R(vr::PINION_BEARING_STIFFNESS, 0.0)],
+        "pinion.bearing_stiffness",
+    ),
+    (
+        &[R(vr::GEAR_BEARING_STIFFNESS, 0.0)],
+        "gear.bearing_stiffness",
+    ),
+    (&[R(vr::SOLVER_MAX_STEP, 0.0)], "solver.max_step"),
+    (&[R(vr::SENSOR_CUTOFF, 0.0)], "sensor.cutoff"),
+    (&[I(vr::SENSOR_ORDER, 3)], "sensor.order"),
+    // Preset pits outside the flank, deeper than the tooth, wider than the face.
+    (
+        &[I(vr::PITTING_LEVEL, 1), R(vr::PITTING_U, 0.0)],
+        "pitting.u",
+    ),
+    (
+        &[I(vr::PITTING_LEVEL, 1), R(vr::PITTING_U, 0.02)],
+        "pitting.u",
+    ),
+    (
+        &[I(vr::PITTING_LEVEL, 3), R(vr::PITTING_DEPTH, 0.01)],
+        "pitting.depth",
+    ),
+    (
+        &[I(vr::PITTING_LEVEL, 1), R(vr::PITTING_A, 0.011)],
+        "pitting.a",
+    ),
+    (
+        &[I(vr::PITTING_LEVEL, 2), R(vr::PITTING_B, 0.01)],
+        "pitting.b",
+    ),
+    // Custom pit lists: malformed, outside, too deep, too wide, over the edge, too many.
+    (&[S(vr::PITTING_CUSTOM, "1.9,5,0.3")], "pitting.custom"),
+    (&[S(vr::PITTING_CUSTOM, "abc")], "pitting.custom"),
+    (
+        &[S(vr::PITTING_CUSTOM, "1.9,5,0.3,0.2,nan")],
+        "pitting.custom",
+    ),
+    (
+        &[S(vr::PITTING_CUSTOM, "-1,5,0.3,0.2,0.1")],
+        "pitting.custom",
+    ),
+    (
+        &[S(vr::PITTING_CUSTOM, "1.9,5,0.3,0.2,0.4;;")],
+        "pitting.custom",
+    ),
+    (
+        &[S(vr::PITTING_CUSTOM, "30,5,0.3,0.2,0.1")],
+        "pitting.custom",
+    ),
+    (
+        &[S(vr::PITTING_CUSTOM, "1.9,5,0.3,0.2,9")],
+        "pitting.custom",
+    ),
+    (
+        &[S(vr::PITTING_CUSTOM, "1.9,10,15,0.2,0.1")],
+        "pitting.custom",
+    ),
+    (
+        &[S(vr::PITTING_CUSTOM, "1.9,0.1,0.3,0.2,0.1")],
+        "pitting.custom",
+    ),
+    // Several parameters at once: the first bad one is named.
+    (
+        &[R(vr::MODULE, 1e-4), R(vr::PINION_MASS, 1.0)],
+        "pinion.bore_radius",
+    ),
+];
+
+/// Reads every output (allowed in the error state, for debugging) and checks it is finite.
+fn outputs_are_finite(s: &Slave) -> Result<(), String> {
+    let vrs: Vec<u32> = (vr::PINION_PHI..=vr::MESH_DTE).collect();
+    let mut x = vec![f64::NAN; vrs.len()];
+    let st = unsafe { (s.api.get_real)(s.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr()) };
+    if st != OK {
+        return Err(format!("fmi2GetReal of the outputs returned {st}"));
+    }
+    match vrs.iter().zip(&x).find(|(_, x)| !x.is_finite()) {
+        Some((v, x)) => Err(format!("output vr {v} = {x}")),
+        None => Ok(()),
+    }
+}
+
+#[test]
+fn invalid_parameter_sets_fail_initialization_naming_the_parameter() {
+    let many_pits = "2.0,5,0.3,0.2,0.3; ".repeat(65);
+    let many: &'static str = Box::leak(many_pits.into_boxed_str());
+    let extra: [(&[Set], &str); 1] = [(
+        Box::leak(Box::new([S(vr::PITTING_CUSTOM, many)])),
+        "at most 64",
+    )];
+    let mut distinct = 0;
+    for (sets, needle) in CASES.iter().chain(&extra) {
+        let s = slave();
+        for set in *sets {
+            assert_eq!(apply(&s, *set), OK, "{needle}: set before initialization");
+        }
+        assert_eq!(s.setup(0.0, None), OK);
+        assert_eq!(unsafe { (s.api.enter_initialization_mode)(s.c) }, OK);
+        let status = unsafe { (s.api.exit_initialization_mode)(s.c) };
+        let log = s.sink.take();
+        assert_eq!(status, ERROR, "{needle}: initialization must fail");
+        let named = log
+            .iter()
+            .any(|l| l.status == ERROR && l.message.contains(needle));
+        assert!(named, "{needle} not named in {log:#?}");
+        outputs_are_finite(&s).unwrap_or_else(|e| panic!("{needle}: {e}"));
+        // The host can recover the instance with the defaults.
+        assert_eq!(unsafe { (s.api.reset)(s.c) }, OK, "{needle}");
+        assert_eq!(s.initialize(), OK, "{needle}: defaults after reset");
+        assert_eq!(s.step(0.0, 1e-3), OK, "{needle}");
+        outputs_are_finite(&s).unwrap_or_else(|e| panic!("{needle} after reset: {e}"));
+        distinct += 1;
+    }
+    println!("params: {distinct} invalid parameter sets refused at initialization");
+    assert!(distinct >= 30);
+}
+
+#[test]
+fn non_finite_values_are_refused_when_set_naming_the_variable() {
+    let mut refused = 0;
+    let mut settable_reals = 0;
+    for (r, v) in GearFmu::variables().iter().enumerate() {
+        let Access::Real { set: Some(_), .. } = v.access else {
+            continue;
+        };
+        settable_reals += 1;
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let s = slave();
+            assert_eq!(s.set_real(r as u32, x), ERROR, "{} = {x}", v.name);
+            assert!(
+                s.log_contains(&format!("`{}`", v.name)),
+                "{} = {x}: {:?}",
+                v.name,
+                s.sink.take()
+            );
+            assert_eq!(unsafe { (s.api.reset)(s.c) }, OK);
+            assert_eq!(s.initialize(), OK);
+            refused += 1;
+        }
+    }
+    println!("params: {refused} non-finite settings refused at set time");
+    assert!(settable_reals >= 25 && refused == 3 * settable_reals);
+}
+
+/// The parameter set in force is the one initialization used: a rejected set leaves no trace
+/// in a second instance (no global state), and a valid non-default set initializes.
+#[test]
+fn a_valid_non_default_set_still_initializes_after_rejected_ones() {
+    let bad = slave();
+    assert_eq!(bad.set_real(vr::MODULE, 0.0), OK);
+    assert_eq!(bad.initialize(), ERROR);
+    let good = slave();
+    for set in [
+        I(vr::PINION_TEETH, 21),
+        I(vr::GEAR_TEETH, 50),
+        R(vr::MODULE, 0.003),
+        R(vr::POISSON_RATIO, 0.28),
+        I(vr::PITTING_LEVEL, 2),
+    ] {
+        assert_eq!(apply(&good, set), OK);
+    }
+    assert_eq!(good.initialize(), OK);
+    for i in 0..100 {
+        assert_eq!(good.step(f64::from(i) * 1e-4, 1e-4), OK);
+    }
+    outputs_are_finite(&good).unwrap();
+}
