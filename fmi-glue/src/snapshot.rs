@@ -176,6 +176,14 @@ impl Snapshot {
         }
         let state =
             State::from_code(r.u8()?).ok_or(SnapshotError::Malformed("unknown state code"))?;
+        // fmi2GetFMUstate is illegal in these, so no genuine snapshot holds them; restoring one
+        // would leave an instance that not even fmi2Reset can leave.
+        if matches!(
+            state,
+            State::StepInProgress | State::StepCanceled | State::Fatal
+        ) {
+            return Err(SnapshotError::Malformed("state cannot have been captured"));
+        }
         let flags = r.u8()?;
         if flags > 3 {
             return Err(SnapshotError::Malformed("unknown flag bits"));
@@ -226,6 +234,15 @@ impl Snapshot {
         }
         if r.pos != r.end {
             return Err(SnapshotError::Malformed("trailing bytes"));
+        }
+        // setupExperiment refuses non-finite times and a step ends at a finite tc + h, so a
+        // genuine snapshot holds none; a forged one would leave the instance unable to step.
+        let times_finite = [start_time, time, last_successful_time]
+            .iter()
+            .chain((flags & 2 != 0).then_some(&stop_time))
+            .all(|x| x.is_finite());
+        if !times_finite {
+            return Err(SnapshotError::Malformed("non-finite time"));
         }
         Ok(Snapshot {
             state,
@@ -330,6 +347,25 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn forged_states_and_times_are_rejected() {
+        for state in [State::StepInProgress, State::StepCanceled, State::Fatal] {
+            let b = Snapshot { state, ..sample() }.encode(42);
+            assert!(Snapshot::decode(&b, 42, &TYPES).is_err(), "{state:?}");
+        }
+        for time in [f64::NAN, f64::INFINITY] {
+            let b = Snapshot { time, ..sample() }.encode(42);
+            assert!(Snapshot::decode(&b, 42, &TYPES).is_err(), "{time}");
+        }
+        // An undefined stop time is not read, whatever bits it carries.
+        let b = Snapshot {
+            stop_time: None,
+            ..sample()
+        }
+        .encode(42);
+        assert!(Snapshot::decode(&b, 42, &TYPES).is_ok());
     }
 
     #[test]
