@@ -529,6 +529,11 @@ impl Model for GearFmu {
             return Ok(());
         }
         let array: &[f64; DynamicsState::LEN] = rest.try_into().map_err(|_| bad())?;
+        if !array.iter().all(|x| x.is_finite()) {
+            // The dynamics never keeps a non-finite state, so only a forged blob has one; its
+            // outputs would reach the host as NaN.
+            return Err(ModelError::new("gear model state is not finite"));
+        }
         self.ensure_tables()?;
         let mut model = self.new_dynamics()?;
         model.set_state(&DynamicsState::from_array(array));
