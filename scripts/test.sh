@@ -25,6 +25,9 @@ step "pack the FMU ($FMU)"
 cargo run --release -p fmu-build || fail "fmu-build"
 [[ -f $FMU ]] || fail "fmu-build did not write $FMU"
 
+step "valgrind memcheck of the FMU binary (scripts/valgrind.sh)"
+bash scripts/valgrind.sh target/release/libpitted_gear_pair.so || fail "valgrind memcheck"
+
 # The TVMS equality test compares the FMU with this example's output; build it here so the
 # test itself only runs it.
 step "build the tvms example"
