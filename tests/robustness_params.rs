@@ -9,7 +9,7 @@ mod support;
 
 use fmi_glue::{Access, Model, guid};
 use pitted_gear_pair::fmu::{GearFmu, vr};
-use support::host::{Api, ERROR, OK, Slave};
+use support::host::{Api, DISCARD, ERROR, OK, Slave};
 
 fn api() -> Api {
     api_in_process!(pitted_gear_pair::fmu)
@@ -236,4 +236,69 @@ fn a_valid_non_default_set_still_initializes_after_rejected_ones() {
         assert_eq!(good.step(f64::from(i) * 1e-4, 1e-4), OK);
     }
     outputs_are_finite(&good).unwrap();
+}
+
+/// Extreme values that pass the declared bounds (0, denormals, 1e300, f64::MAX, ×10⁶, ×10⁻⁶,
+/// negated) for every real parameter and input: initialization either fails or the next steps
+/// end OK, Discard (state overflowed) or Error (too much integrator work, see
+/// `MAX_STEPS_PER_ADVANCE`); no panic, no hang, and every output read after an OK step is
+/// finite.
+#[test]
+fn extreme_admissible_values_never_give_nan_outputs_or_hang() {
+    let defaults = GearFmu::default();
+    let outputs: Vec<u32> = (vr::PINION_PHI..=vr::MESH_DTE).collect();
+    let (mut cases, mut initialized, mut stopped) = (0, 0, 0);
+    for (r, v) in GearFmu::variables().iter().enumerate() {
+        let Access::Real { get, set: Some(_) } = v.access else {
+            continue;
+        };
+        let typical = get(&defaults);
+        for x in [
+            0.0,
+            5e-324,
+            1e-300,
+            1e300,
+            f64::MAX,
+            -1.0,
+            typical * 1e6,
+            typical * 1e-6,
+            -typical,
+        ] {
+            let s = slave();
+            if s.set_real(r as u32, x) != OK {
+                assert!(s.log_contains(&format!("`{}`", v.name)));
+                continue;
+            }
+            cases += 1;
+            if s.initialize() != OK {
+                outputs_are_finite(&s).unwrap_or_else(|e| panic!("{} = {x:e}: {e}", v.name));
+                continue;
+            }
+            initialized += 1;
+            for i in 0..20 {
+                let status = s.step(f64::from(i) * 1e-3, 1e-3);
+                assert!(
+                    [OK, DISCARD, ERROR].contains(&status),
+                    "{} = {x:e}: step status {status}",
+                    v.name
+                );
+                if status != OK {
+                    assert!(!s.sink.take().is_empty(), "{} = {x:e}: unlogged", v.name);
+                    stopped += 1;
+                    break;
+                }
+                let y = s.reals(&outputs);
+                assert!(
+                    y.iter().all(|y| y.is_finite()),
+                    "{} = {x:e}: outputs {y:?}",
+                    v.name
+                );
+            }
+        }
+    }
+    println!(
+        "params: {cases} extreme admissible settings: {initialized} initialized, {stopped} of \
+         those stopped by Discard/Error, none gave a non-finite output"
+    );
+    assert!(cases > 150 && stopped > 30);
 }
