@@ -50,7 +50,11 @@ def table(root: ET.Element) -> str:
         unit = kind.get("unit", "")
         if kind.get("displayUnit"):
             unit += f" (display {kind.get('displayUnit')})"
-        start = kind.get("start", "")
+        start = kind.get("start")
+        if start is None:
+            start = "(calculated)" if causality == "output" else ""
+        elif start == "" and kind.tag == "String":
+            start = '`""` (empty)'
         if kind.tag == "Enumeration":
             declared = kind.get("declaredType")
             unit = enums.get(declared, declared or "")
@@ -60,7 +64,7 @@ def table(root: ET.Element) -> str:
         rows.append((
             ORDER.get(causality, 9), int(sv.get("valueReference")), kind.tag,
             f"| `{sv.get('name')}` | {causality}, {variability} | {kind.tag} | {cell(unit)} "
-            f"| {cell(start) or '(calculated)'} | {cell(limits)} | {cell(sv.get('description', ''))} |",
+            f"| {cell(start)} | {cell(limits)} | {cell(sv.get('description', ''))} |",
         ))
     rows.sort()
     head = ("| name | causality, variability | type | unit | default | limits | meaning |\n"

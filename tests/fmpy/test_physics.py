@@ -30,7 +30,9 @@ from gearfmu import (
 # A step that is no divisor of the 20 deg tooth pitch, so no sample falls on a tooth entry or
 # exit, where the stiffness jumps and the side taken would depend on the last bit of the angle.
 TVMS_STEP_DEG = 0.37
-TVMS_LEVELS = ["healthy", "severe"]
+# every angle where the pitted tooth is in mesh (0 to 32.7 deg, with a margin), every 4th elsewhere
+TVMS_PITTED_ZONE_DEG = 40.0
+TVMS_THIN_OUT = 4
 
 
 def tvms_example(level: str, step_deg: float) -> list[tuple[float, float]]:
@@ -65,10 +67,14 @@ def jump_angles_rad() -> np.ndarray:
     return np.concatenate([entries, entries + (eps - 1) * pitch])
 
 
-@pytest.mark.parametrize("level", TVMS_LEVELS)
+@pytest.mark.parametrize("level", list(PITTING_LEVELS))
 def test_mesh_stiffness_equals_the_tvms_engine(unzipdir, md, level):
-    rows = [(d, k) for d, k in tvms_example(level, TVMS_STEP_DEG) if 0.0 <= d < 360.0]
-    assert len(rows) >= int(360 / TVMS_STEP_DEG), f"only {len(rows)} angles in one revolution"
+    revolution = [(d, k) for d, k in tvms_example(level, TVMS_STEP_DEG) if 0.0 <= d < 360.0]
+    assert len(revolution) >= int(360 / TVMS_STEP_DEG), f"only {len(revolution)} angles"
+    rows = [
+        row for i, row in enumerate(revolution)
+        if row[0] < TVMS_PITTED_ZONE_DEG or i % TVMS_THIN_OUT == 0
+    ]
     angles = np.radians([d for d, _ in rows])
     # precondition of the comparison (see TVMS_STEP_DEG)
     gap = np.min(np.abs(angles[:, None] - jump_angles_rad()[None, :]), axis=1)

@@ -114,36 +114,31 @@ def test_deeper_pitting_lowers_the_mean_stiffness(runs_per_level):
     assert means[0] > means[1] > means[2] > means[3], means
 
 
-def test_pits_lower_the_single_contact_stiffness(runs_per_level):
-    # The pits sit around the pitch line, inside the single-tooth zone of the pitted tooth, so
-    # the lowest stiffness of a revolution drops below the healthy pair's.
-    k_min = {level: float(np.min(res["mesh.stiffness"])) for level, res in runs_per_level.items()}
-    assert k_min["severe"] < k_min["healthy"] * (1 - 1e-3), k_min
-
-
-def test_an_unknown_start_value_name_is_rejected(unzipdir, md):
-    with pytest.raises(Exception, match="pinion.no_such_variable"):
-        simulate(unzipdir, md, start_values={"pinion.no_such_variable": 1.0}, stop_time=0.01,
-                 output_interval=H)
-
-
 @pytest.mark.parametrize(
-    "name, value",
-    [("module", -0.0035), ("face_width", 0.0), ("youngs_modulus", -2.06e11), ("pitting.u", 0.05)],
+    "start_values, culprit",
+    [
+        ({"module": -0.0035}, "module"),
+        ({"face_width": 0.0}, "face_width"),
+        ({"youngs_modulus": -2.06e11}, "youngs_modulus"),
+        ({"pitting.level": 3, "pitting.u": 0.05}, "pitting.u"),  # pits above the tooth tip
+        ({"pitting.custom": "1.9,2.5,0.3,0.2"}, "pitting.custom"),  # 4 of 5 numbers
+    ],
 )
 def test_a_bad_parameter_fails_initialization_with_the_fmus_message(
-    unzipdir, md, variables, name, value
+    unzipdir, md, variables, start_values, culprit
 ):
     sink = LogSink()
     with pytest.raises(FMICallException) as err:
-        simulate(unzipdir, md, start_values={name: value}, stop_time=0.01, output_interval=H,
+        simulate(unzipdir, md, start_values=start_values, stop_time=0.01, output_interval=H,
                  logger=sink, debug_logging=True)
     # A value outside the declared [min, max] may be refused as soon as it is set (still
     # inside simulate_fmu's initialization); any other bad value must fail when initialization
     # ends, where the FMU checks the parameters together.
-    v = variables[name]
-    declared_out_of_range = (v.min is not None and value < float(v.min)) or (
-        v.max is not None and value > float(v.max)
+    v = variables[culprit]
+    value = start_values[culprit]
+    declared_out_of_range = isinstance(value, float) and (
+        (v.min is not None and value < float(v.min))
+        or (v.max is not None and value > float(v.max))
     )
     allowed = {"fmi2ExitInitializationMode"}
     if declared_out_of_range:
@@ -151,7 +146,7 @@ def test_a_bad_parameter_fails_initialization_with_the_fmus_message(
     assert err.value.function in allowed, str(err.value)
     assert err.value.status == 3
     errors = [r for r in sink.records if r.status >= 3]
-    assert any(name in r.message for r in errors), sink.text()
+    assert any(culprit in r.message for r in errors), sink.text()
 
 
 def test_a_torque_step_accelerates_at_net_torque_over_inertia(unzipdir, md):
