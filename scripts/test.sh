@@ -18,6 +18,12 @@ cargo fmt --all -- --check || fail "rustfmt (run cargo fmt --all)"
 step "clippy"
 cargo clippy --workspace --all-targets -- -D warnings || fail "clippy"
 
+# `cargo test` links the library only as an rlib, but tests/fmu_dlopen.rs dlopens the cdylib
+# target/debug/libpitted_gear_pair.so; build it first, in the test profile so cargo test
+# reuses the compiled crate (on a fresh clone the file would otherwise not exist).
+step "cdylib for the dlopen test"
+cargo build --profile test -p pitted-gear-pair --lib || fail "cargo build --profile test --lib"
+
 step "cargo test"
 cargo test --workspace || fail "cargo test"
 
