@@ -72,6 +72,17 @@ const KINK_REFINEMENT: f64 = 32.0;
 /// Default maximum internal step, s (see [`DynamicsParams::max_step`]).
 pub const DEFAULT_MAX_STEP: f64 = 5.0e-6;
 
+/// Most integrator steps (substeps, breakpoint trials and secant iterates) one
+/// [`GearDynamics::advance`] may take, ≈ 42 s of simulated time at [`DEFAULT_MAX_STEP`]. Without
+/// it a host passing `h = 1e10 s`, `max_step = 1e-300 s` or a torque of 1e12 N·m (the pinion
+/// then crosses ~10⁸ breakpoints per step) would hang in a single call.
+pub const MAX_STEPS_PER_ADVANCE: u64 = 1 << 23;
+
+/// Most tooth entry/exit breakpoints one [`GearDynamics::advance`] may cross, ≈ 15 s of
+/// simulated time at the default 30 Hz (two per mesh period); each costs a root search, so
+/// this bounds the runaway-speed case much tighter than [`MAX_STEPS_PER_ADVANCE`] would.
+pub const MAX_BREAKPOINTS_PER_ADVANCE: u64 = 1 << 14;
+
 /// What the dynamics needs of the gear geometry: base radii and tooth numbers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MeshGeometry {
@@ -290,6 +301,22 @@ pub enum DynamicsError {
         /// Requested step, s.
         step: f64,
     },
+    /// The step would take more than [`MAX_STEPS_PER_ADVANCE`] integrator steps (a huge `h`,
+    /// a tiny `max_step`) or cross more than [`MAX_BREAKPOINTS_PER_ADVANCE`] breakpoints (a
+    /// runaway speed); the state before the step is kept.
+    #[error(
+        "the step from t = {time} s (h = {step} s) needs more than {MAX_STEPS_PER_ADVANCE} \
+         integrator steps (max_step = {max_step} s) or crosses more than \
+         {MAX_BREAKPOINTS_PER_ADVANCE} tooth breakpoints; use shorter communication steps"
+    )]
+    TooManySteps {
+        /// Time at the start of the refused step, s.
+        time: f64,
+        /// Requested step, s.
+        step: f64,
+        /// The largest internal step in effect, s.
+        max_step: f64,
+    },
 }
 
 fn positive(name: &'static str, value: f64) -> Result<(), DynamicsError> {
@@ -466,6 +493,20 @@ pub struct DynamicsOutputs {
     pub mesh_dte: f64,
     /// Tooth pairs in contact at θ1.
     pub pairs_in_contact: u32,
+}
+
+/// How [`GearDynamics::integrate_to`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Integration {
+    Done,
+    NonFinite,
+    OverBudget,
+}
+
+/// Whether the work since `before` (plus `trials` substeps) exceeds the per-advance budget.
+fn over_budget(stats: &IntegratorStats, before: &IntegratorStats, trials: u64) -> bool {
+    trials + (stats.event_iterations - before.event_iterations) > MAX_STEPS_PER_ADVANCE
+        || stats.events - before.events > MAX_BREAKPOINTS_PER_ADVANCE
 }
 
 /// Counters of the integrator's work (not part of the state).
@@ -857,25 +898,43 @@ impl<S: MeshStiffness> GearDynamics<S> {
         if !(h.is_finite() && h > 0.0) {
             return Err(DynamicsError::InvalidStep(h));
         }
+        let max_step = self.params.max_step;
+        let too_many = DynamicsError::TooManySteps {
+            time: self.time,
+            step: h,
+            max_step,
+        };
+        if h / max_step > MAX_STEPS_PER_ADVANCE as f64 {
+            // Refused before any work: the full-length steps alone exceed the budget.
+            return Err(too_many);
+        }
         let target = self.time + h;
-        if self.integrate_to(target) {
-            self.time = target;
-            Ok(())
-        } else {
-            Err(DynamicsError::NonFinite {
+        match self.integrate_to(target) {
+            Integration::Done => {
+                self.time = target;
+                Ok(())
+            }
+            Integration::NonFinite => Err(DynamicsError::NonFinite {
                 time: self.time,
                 step: h,
-            })
+            }),
+            Integration::OverBudget => Err(too_many),
         }
     }
 
     /// Commits grid steps up to `target`, then sets `x`, `segment` to the state at `target`.
-    /// False if the state became non-finite; then nothing is changed.
-    fn integrate_to(&mut self, target: f64) -> bool {
+    /// On a non-finite state or an exhausted work budget nothing is changed.
+    fn integrate_to(&mut self, target: f64) -> Integration {
         let mut grid = self.grid;
         let mut stats = self.stats;
+        let before = self.stats;
+        let mut trials: u64 = 0;
         let mut switches = 0;
         loop {
+            if over_budget(&stats, &before, trials) {
+                return Integration::OverBudget;
+            }
+            trials += 1;
             let step = self.grid_step_at(&grid);
             if step != grid.step {
                 grid.anchor_time += grid.steps as f64 * grid.step;
@@ -902,13 +961,17 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 }
             }
             if !grid.x.iter().all(|v| v.is_finite()) {
-                return false;
+                return Integration::NonFinite;
             }
         }
         // The partial step from the grid point to the target, possibly split at a breakpoint.
         let (mut x, mut segment, mut window) = (grid.x, grid.segment, grid.window);
         let mut t = grid.anchor_time + grid.steps as f64 * grid.step;
         while target > t {
+            if over_budget(&stats, &before, trials) {
+                return Integration::OverBudget;
+            }
+            trials += 1;
             match self.substep(
                 self.params.method,
                 &mut x,
@@ -922,14 +985,14 @@ impl<S: MeshStiffness> GearDynamics<S> {
             }
         }
         if !x.iter().all(|v| v.is_finite()) {
-            return false;
+            return Integration::NonFinite;
         }
         self.grid = grid;
         self.stats = stats;
         self.x = x;
         self.segment = segment;
         self.window = window;
-        true
+        Integration::Done
     }
 
     /// Internal step length from a grid point: `max_step`, or `max_step/KINK_REFINEMENT`

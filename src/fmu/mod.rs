@@ -26,10 +26,15 @@ use crate::dynamics::{
     STEEL_DENSITY, pit_edge_angles,
 };
 use crate::geometry::{GearPair, GearPairParams};
-use crate::pitting::{PitLayout, PitShape, PittingLevel};
-use crate::tvms::{ContactSegment, MeshStiffness, MeshStiffnessTable, TvmsOptions};
+use crate::pitting::{PitError, PitLayout, PitQuantity, PitShape, PittingLevel};
+use crate::tvms::{ContactSegment, MeshStiffness, MeshStiffnessTable, TvmsError, TvmsOptions};
 
 pub use variables::{PITTING_LEVEL, vr};
+
+/// Most pits a `pitting.custom` list may hold. The table build costs time proportional to the
+/// pit count (300 pits took seconds in `fmi2ExitInitializationMode`, so a long list would hang
+/// the host); the presets use at most 16.
+pub const MAX_CUSTOM_PITS: usize = 64;
 
 /// A shared, immutable stiffness table: the dynamics can be rebuilt (a tunable parameter
 /// changed, a state restored) without copying or rebuilding the table.
@@ -184,6 +189,23 @@ fn fmu_name(physics_name: &str) -> &str {
     }
 }
 
+/// The preset parameter a pit error of a preset layout points at (the preset places z itself,
+/// so a pit crossing the face edge is too wide: `pitting.a`).
+fn preset_pit_parameter(e: &PitError) -> &'static str {
+    let quantity = match e {
+        PitError::Invalid { quantity, .. }
+        | PitError::OutsideActiveFlank { quantity, .. }
+        | PitError::CrossesFaceEdge { quantity, .. } => *quantity,
+        PitError::TooDeep { .. } => PitQuantity::Depth,
+    };
+    match quantity {
+        PitQuantity::CenterHeight => "pitting.u",
+        PitQuantity::CenterWidthPosition | PitQuantity::SemiAxisWidth => "pitting.a",
+        PitQuantity::SemiAxisHeight => "pitting.b",
+        PitQuantity::Depth => "pitting.depth",
+    }
+}
+
 fn dynamics_error(e: DynamicsError) -> ModelError {
     ModelError::new(match e {
         DynamicsError::InvalidParameter {
@@ -231,10 +253,17 @@ impl GearFmu {
     /// The pit layout the parameters describe (custom list if given, else the preset).
     pub fn layout(&self) -> Result<PitLayout, ModelError> {
         if !self.pitting_custom.trim().is_empty() {
-            return self
+            let layout = self
                 .pitting_custom
                 .parse::<PitLayout>()
-                .map_err(|e| ModelError::new(format!("parameter `pitting.custom`: {e}")));
+                .map_err(|e| ModelError::new(format!("parameter `pitting.custom`: {e}")))?;
+            if layout.pits().len() > MAX_CUSTOM_PITS {
+                return Err(ModelError::new(format!(
+                    "parameter `pitting.custom`: {} pits, at most {MAX_CUSTOM_PITS} are accepted",
+                    layout.pits().len()
+                )));
+            }
+            return Ok(layout);
         }
         let level = PittingLevel::ALL
             .get(usize::try_from(self.pitting_level).unwrap_or(usize::MAX))
@@ -269,8 +298,16 @@ impl GearFmu {
         } else {
             "pitting.custom"
         };
-        let table = MeshStiffnessTable::build(&pair, &layout, &options)
-            .map_err(|e| ModelError::new(format!("{pitting_source}: {e}")))?;
+        let table = MeshStiffnessTable::build(&pair, &layout, &options).map_err(|e| {
+            match (&e, self.pitting_custom.trim().is_empty()) {
+                (TvmsError::Pit(pit), true) => ModelError::new(format!(
+                    "parameter `{}` (preset pitting.level = {}): {e}",
+                    preset_pit_parameter(pit),
+                    self.pitting_level
+                )),
+                _ => ModelError::new(format!("{pitting_source}: {e}")),
+            }
+        })?;
         let healthy_mean_stiffness = if layout.is_healthy() {
             table.mean_stiffness()
         } else {
@@ -293,6 +330,14 @@ impl GearFmu {
         let Some(t) = &self.tables else {
             return Err(ModelError::new("stiffness tables are not built"));
         };
+        if self.mass_set.contains(&false) && !(self.density.is_finite() && self.density > 0.0) {
+            // Otherwise the error would name the derived pinion.mass, which the user never set.
+            return Err(ModelError::new(format!(
+                "parameter `density` = {}: must be finite and positive (it gives the masses and \
+                 inertias that are not set)",
+                self.density
+            )));
+        }
         let geometry = MeshGeometry {
             pinion_base_radius: t.pair.pinion().base_radius(),
             gear_base_radius: t.pair.gear().base_radius(),
@@ -486,6 +531,11 @@ impl Model for GearFmu {
             return Ok(());
         }
         let array: &[f64; DynamicsState::LEN] = rest.try_into().map_err(|_| bad())?;
+        if !array.iter().all(|x| x.is_finite()) {
+            // The dynamics never keeps a non-finite state, so only a forged blob has one; its
+            // outputs would reach the host as NaN.
+            return Err(ModelError::new("gear model state is not finite"));
+        }
         self.ensure_tables()?;
         let mut model = self.new_dynamics()?;
         model.set_state(&DynamicsState::from_array(array));
