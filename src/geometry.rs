@@ -461,12 +461,10 @@ fn validate(p: &GearPairParams) -> Result<(), GeometryError> {
             "must be non-negative",
         ));
     }
-    if !(p.poisson_ratio > -1.0 && p.poisson_ratio < 0.5) {
-        return Err(out(
-            "poisson_ratio",
-            p.poisson_ratio,
-            "must be in (-1, 0.5)",
-        ));
+    // (0, 0.5): gear steels and every engineering alloy have a positive ratio, and the
+    // project's parameter bounds (issue 8) treat 0 as outside the physical range.
+    if !(p.poisson_ratio > 0.0 && p.poisson_ratio < 0.5) {
+        return Err(out("poisson_ratio", p.poisson_ratio, "must be in (0, 0.5)"));
     }
     for (name, bore, teeth) in [
         ("pinion.bore_radius", p.pinion_bore_radius, p.pinion_teeth),
@@ -569,6 +567,13 @@ mod tests {
             (
                 GearPairParams {
                     poisson_ratio: 0.6,
+                    ..base
+                },
+                "poisson_ratio",
+            ),
+            (
+                GearPairParams {
+                    poisson_ratio: 0.0,
                     ..base
                 },
                 "poisson_ratio",

@@ -59,6 +59,7 @@ const CASES: &[(&[Set], &str)] = &[
     (&[R(vr::FACE_WIDTH, 0.0)], "face_width"),
     (&[R(vr::YOUNGS_MODULUS, 0.0)], "youngs_modulus"),
     (&[R(vr::POISSON_RATIO, 0.5)], "poisson_ratio"),
+    (&[R(vr::POISSON_RATIO, 0.0)], "poisson_ratio"),
     (&[R(vr::PINION_BORE_RADIUS, 0.0)], "pinion.bore_radius"),
     (&[R(vr::PINION_BORE_RADIUS, 0.03)], "pinion.bore_radius"), // beyond the root circle
     (&[R(vr::GEAR_BORE_RADIUS, 0.1)], "gear.bore_radius"),
