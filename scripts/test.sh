@@ -24,6 +24,7 @@ cargo test --workspace || fail "cargo test"
 step "pack the FMU ($FMU)"
 cargo run --release -p fmu-build || fail "fmu-build"
 [[ -f $FMU ]] || fail "fmu-build did not write $FMU"
+cargo run --release -p drivetrain-ssp || fail "drivetrain-ssp (DcMotor.fmu, Load.fmu, Drivetrain.ssp)"
 
 # The TVMS equality test compares the FMU with this example's output; build it here so the
 # test itself only runs it.

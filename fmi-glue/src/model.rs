@@ -36,6 +36,34 @@ pub struct BaseUnit {
     pub rad: i32,
 }
 
+impl BaseUnit {
+    /// Exponents of kg, m, s, A and rad; K, mol and cd zero (all mechanical and electrical
+    /// units of the workspace's models).
+    pub const fn new(kg: i32, m: i32, s: i32, a: i32, rad: i32) -> Self {
+        BaseUnit {
+            kg,
+            m,
+            s,
+            a,
+            k: 0,
+            mol: 0,
+            cd: 0,
+            rad,
+        }
+    }
+}
+
+impl UnitDefinition {
+    /// A unit without display units.
+    pub const fn new(name: &'static str, base: BaseUnit) -> Self {
+        UnitDefinition {
+            name,
+            base,
+            display_units: &[],
+        }
+    }
+}
+
 /// `<DisplayUnit name factor offset/>`: display = factor·value + offset.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DisplayUnit {
