@@ -30,6 +30,7 @@ cargo test --workspace || fail "cargo test"
 step "pack the FMU ($FMU)"
 cargo run --release -p fmu-build || fail "fmu-build"
 [[ -f $FMU ]] || fail "fmu-build did not write $FMU"
+cargo run --release -p drivetrain-ssp || fail "drivetrain-ssp (DcMotor.fmu, Load.fmu, Drivetrain.ssp)"
 
 step "valgrind memcheck of the FMU binary (scripts/valgrind.sh)"
 bash scripts/valgrind.sh target/release/libpitted_gear_pair.so || fail "valgrind memcheck"
