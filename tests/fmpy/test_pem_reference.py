@@ -1,0 +1,28 @@
+"""The TVMS engine (through the `tvms` example) against an independent scipy implementation of
+the same potential-energy formulas (pem_reference.py): healthy pair, every angle class of the
+revolution (double and single contact, both sides of each jump)."""
+
+from __future__ import annotations
+
+import math
+
+import pem_reference as ref
+from test_physics import tvms_example
+
+# The physics test's step, which puts no sample on a tooth entry or exit.
+STEP_DEG = 0.37
+TOLERANCE = 1e-7  # the engine's own accuracy target is 1e-6; it measures about 1e-9
+
+
+def test_contact_ratio_matches_the_reference_geometry():
+    assert abs(ref.EPS - 1.636757) < 1e-6
+
+
+def test_healthy_tvms_matches_the_independent_reference():
+    rows = tvms_example("healthy", STEP_DEG)
+    assert len(rows) > 900
+    worst = max(
+        (abs(k / ref.mesh_stiffness(math.radians(deg)) - 1.0), deg) for deg, k in rows
+    )
+    print(f"largest deviation from the reference: {worst[0]:.2e} at {worst[1]} deg")
+    assert worst[0] < TOLERANCE, f"largest deviation {worst[0]:.3e} at theta = {worst[1]} deg"
