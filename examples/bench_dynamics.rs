@@ -1,7 +1,7 @@
 //! Benchmark of the dynamics: 10 s of the paper scenario (severe pitting, 30 Hz, 20 N·m)
 //! sampled at 51.2 kHz, for several internal steps and both Runge–Kutta methods.
 //!
-//! `cargo run --release --example bench_dynamics [-- --runs N]` prints, per configuration,
+//! `cargo run --release --example bench_dynamics [-- --runs N] [--only I]` prints, per configuration,
 //! the median wall time of N runs (default 5), the internal step count, ns per internal step,
 //! and the accuracy: the largest difference over the run's samples against a 4× finer
 //! internal step, per output, relative to the output's largest magnitude.
@@ -87,17 +87,27 @@ fn main() -> Result<()> {
         .map(|s| s.parse())
         .transpose()?
         .unwrap_or(5);
+    // `--only I` runs configuration I of the list below (0 = the default).
+    let only: Option<usize> = std::env::args()
+        .skip_while(|a| a != "--only")
+        .nth(1)
+        .map(|s| s.parse())
+        .transpose()?;
     let s = Scenario::new()?;
     let steps = (10.0 * FS) as usize;
     println!(
         "10 s at 51.2 kHz = {steps} communication steps, severe pitting, median of {runs} runs"
     );
-    for (method, max_step) in [
+    let configs = [
         (RungeKutta::Butcher6, 5e-6),
         (RungeKutta::Butcher6, 7.5e-6),
         (RungeKutta::Classic4, 5e-6),
         (RungeKutta::Classic4, 2.5e-6),
-    ] {
+    ];
+    for (i, &(method, max_step)) in configs.iter().enumerate() {
+        if only.is_some_and(|o| o != i) {
+            continue;
+        }
         let mut times = Vec::with_capacity(runs);
         let mut cpu = Vec::with_capacity(runs);
         let mut stats = None;

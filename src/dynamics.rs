@@ -26,6 +26,12 @@
 //! follows from [`MeshStiffness::segment_at`] alone. Inside every step all stages use the
 //! smooth branch of the segment the step started in.
 //!
+//! The accelerometer filter is output-only, so the stages carry the 8 mechanical states alone
+//! and record ÿ1; the filter then takes the same Runge–Kutta step driven by those stage
+//! values, which is the step of the coupled system. For the grid's two step lengths that step
+//! is a precomputed matrix–vector product; the secant search skips it for all but the
+//! accepted iterate.
+//!
 //! The pitted tooth's stiffness is continuous but has √-type edges where the contact crosses
 //! a pit edge (the pit width). [`GearDynamics::from_table`] passes those angles
 //! ([`pit_edge_angles`]) as smoothness breaks: steps end there as at a breakpoint, and
@@ -56,6 +62,28 @@ const MECH: usize = 8;
 /// Full integrated state: mechanics followed by the filter states.
 pub const STATE_LEN: usize = MECH + MAX_FILTER_ORDER;
 type State = [f64; STATE_LEN];
+/// The mechanical part of [`State`], the only part the Runge–Kutta stages need.
+type Mech = [f64; MECH];
+/// The accelerometer filter part of [`State`].
+type FilterState = [f64; MAX_FILTER_ORDER];
+/// Most stages of any [`RungeKutta`] method.
+const MAX_STAGES: usize = 7;
+
+fn split(x: &State) -> (&Mech, &FilterState) {
+    let (m, f) = x.split_at(MECH);
+    (
+        m.try_into().expect("MECH states"),
+        f.try_into().expect("filter states"),
+    )
+}
+
+fn split_mut(x: &mut State) -> (&mut Mech, &mut FilterState) {
+    let (m, f) = x.split_at_mut(MECH);
+    (
+        m.try_into().expect("MECH states"),
+        f.try_into().expect("filter states"),
+    )
+}
 
 const THETA1: usize = 0;
 const OMEGA1: usize = 1;
@@ -502,6 +530,8 @@ pub struct GearDynamics<S: MeshStiffness> {
     geometry: MeshGeometry,
     params: DynamicsParams,
     filter: ButterworthLowPass,
+    /// The filter step as a linear map for the grid's two step lengths (see `grid_step_at`).
+    filter_maps: [FilterMap; 2],
     coef: Coefficients,
     pinion_torque: f64,
     gear_torque: f64,
@@ -599,6 +629,8 @@ impl<S: MeshStiffness> GearDynamics<S> {
             geometry,
             params,
             filter,
+            filter_maps: [params.max_step, params.max_step / KINK_REFINEMENT]
+                .map(|step| FilterMap::new(&filter, params.method, step)),
             coef,
             pinion_torque: 0.0,
             gear_torque: 0.0,
@@ -660,7 +692,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         x[OMEGA2] = w2;
         x[Y1] = y1;
         x[Y2] = y2;
-        let a1 = self.evaluate(&x, &segment).a1;
+        let a1 = self.evaluate(split(&x).0, &segment).a1;
         x[MECH..].copy_from_slice(&self.filter.rest_state(a1));
         self.x = x;
         self.time = 0.0;
@@ -824,7 +856,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
     /// Outputs at the current state.
     pub fn outputs(&self) -> DynamicsOutputs {
         let x = &self.x;
-        let e = self.evaluate(x, &self.segment);
+        let e = self.evaluate(split(x).0, &self.segment);
         DynamicsOutputs {
             time: self.time,
             pinion_phi: x[THETA1],
@@ -1015,12 +1047,19 @@ impl<S: MeshStiffness> GearDynamics<S> {
             let (mut t_prev, mut g_prev) = (0.0, g0);
             let (mut t_cur, mut g_cur) = (len, trial[THETA1] - target);
             let mut end_state = *trial;
+            let mut inputs = [0.0; MAX_STAGES];
             for _ in 0..60 {
                 let mut guess = t_cur - g_cur * (t_cur - t_prev) / (g_cur - g_prev);
                 if !(guess > lo && guess < hi) {
                     guess = 0.5 * (lo + hi);
                 }
-                self.step(method, x, guess, segment, &mut end_state);
+                inputs = self.mech_step(
+                    method,
+                    split(x).0,
+                    guess,
+                    segment,
+                    split_mut(&mut end_state).0,
+                );
                 stats.event_iterations += 1;
                 let g = end_state[THETA1] - target;
                 (t_prev, g_prev) = (t_cur, g_cur);
@@ -1035,6 +1074,14 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 }
             }
             tau = t_cur;
+            // The search needs θ1 only; the filter follows the accepted iterate (the last).
+            self.filter_step(
+                method,
+                split(x).1,
+                tau,
+                &inputs,
+                split_mut(&mut end_state).1,
+            );
             *x = end_state;
         }
         x[THETA1] = target;
@@ -1083,7 +1130,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
     }
 
     #[inline(always)]
-    fn evaluate(&self, x: &State, segment: &ContactSegment) -> Eval {
+    fn evaluate(&self, x: &Mech, segment: &ContactSegment) -> Eval {
         let c = &self.coef;
         let stiffness = self.stiffness.stiffness_on_segment(segment, x[THETA1]);
         let delta = c.rb1 * x[THETA1] - c.rb2 * x[THETA2] + x[Y1] - x[Y2];
@@ -1102,8 +1149,9 @@ impl<S: MeshStiffness> GearDynamics<S> {
         }
     }
 
+    /// Time derivative of the mechanical states; returns ÿ1, the accelerometer's input.
     #[inline(always)]
-    fn derivative(&self, x: &State, segment: &ContactSegment, dx: &mut State) {
+    fn mech_derivative(&self, x: &Mech, segment: &ContactSegment, dx: &mut Mech) -> f64 {
         let c = &self.coef;
         let e = self.evaluate(x, segment);
         dx[THETA1] = x[OMEGA1];
@@ -1114,11 +1162,11 @@ impl<S: MeshStiffness> GearDynamics<S> {
         dx[V1] = e.a1;
         dx[Y2] = x[V2];
         dx[V2] = e.a2;
-        let (z, dz) = (&x[MECH..], &mut dx[MECH..]);
-        self.filter.derivative(z, e.a1, dz);
+        e.a1
     }
 
-    /// One step of the configured Runge–Kutta method on the smooth branch of `segment`.
+    /// One step of the configured Runge–Kutta method on the smooth branch of `segment`, of
+    /// the mechanics and the filter.
     #[inline(always)]
     fn step(
         &self,
@@ -1128,51 +1176,183 @@ impl<S: MeshStiffness> GearDynamics<S> {
         segment: &ContactSegment,
         out: &mut State,
     ) {
-        let f = |y: &State, dy: &mut State| self.derivative(y, segment, dy);
+        let (xm, xf) = split(x);
+        let (om, of) = split_mut(out);
+        let inputs = self.mech_step(method, xm, h, segment, om);
+        self.filter_step(method, xf, h, &inputs, of);
+    }
+
+    /// The mechanical part of [`step`](Self::step). Returns ÿ1 at every stage: nothing feeds
+    /// back from the filter, so [`filter_step`](Self::filter_step) with these inputs completes
+    /// the step of the coupled system, and a step whose end state is only probed (the secant
+    /// search for a breakpoint) can skip it.
+    #[inline(always)]
+    fn mech_step(
+        &self,
+        method: RungeKutta,
+        x: &Mech,
+        h: f64,
+        segment: &ContactSegment,
+        out: &mut Mech,
+    ) -> [f64; MAX_STAGES] {
+        let mut inputs = [0.0; MAX_STAGES];
+        let mut stage = 0;
+        let f = |y: &Mech, dy: &mut Mech| {
+            inputs[stage] = self.mech_derivative(y, segment, dy);
+            stage += 1;
+        };
         match method {
             RungeKutta::Classic4 => rk4_step(x, h, f, out),
             RungeKutta::Butcher6 => butcher6_step(x, h, f, out),
         }
+        inputs
+    }
+
+    /// The filter part of a step of length `h` whose stages had inputs `inputs` (ÿ1, m/s²):
+    /// the same Runge–Kutta formula as the mechanics. The filter is linear, so for the grid's
+    /// step lengths that formula is a precomputed matrix–vector product ([`FilterMap`]).
+    #[inline(always)]
+    fn filter_step(
+        &self,
+        method: RungeKutta,
+        z: &FilterState,
+        h: f64,
+        inputs: &[f64; MAX_STAGES],
+        out: &mut FilterState,
+    ) {
+        match self
+            .filter_maps
+            .iter()
+            .find(|m| m.step.to_bits() == h.to_bits())
+        {
+            Some(map) => map.apply(z, inputs, out),
+            None => filter_rk_step(&self.filter, method, z, h, inputs, out),
+        }
     }
 }
 
-/// One classic RK4 step of `ẏ = f(y)`.
+/// Runge–Kutta step of the accelerometer filter alone, its input at stage i being
+/// `inputs[i]`.
 #[inline(always)]
-fn rk4_step(x: &State, h: f64, f: impl Fn(&State, &mut State), out: &mut State) {
-    let mut k1 = [0.0; STATE_LEN];
-    let mut k2 = [0.0; STATE_LEN];
-    let mut k3 = [0.0; STATE_LEN];
-    let mut k4 = [0.0; STATE_LEN];
-    let mut stage = [0.0; STATE_LEN];
+fn filter_rk_step(
+    filter: &ButterworthLowPass,
+    method: RungeKutta,
+    z: &FilterState,
+    h: f64,
+    inputs: &[f64; MAX_STAGES],
+    out: &mut FilterState,
+) {
+    let mut stage = 0;
+    let f = |y: &FilterState, dy: &mut FilterState| {
+        filter.derivative(y, inputs[stage], dy);
+        stage += 1;
+    };
+    match method {
+        RungeKutta::Classic4 => rk4_step(z, h, f, out),
+        RungeKutta::Butcher6 => butcher6_step(z, h, f, out),
+    }
+}
+
+/// A Runge–Kutta step of fixed length of the (linear) filter as a linear map:
+/// z ↦ T·z + Σ_i g_i·u_i, with u_i the input at stage i. Built by stepping unit vectors, so it
+/// is the same formula as [`filter_rk_step`] (up to rounding) at ~1/3 of its cost.
+#[derive(Clone, Copy, Debug)]
+struct FilterMap {
+    /// Step length, s; matched bitwise.
+    step: f64,
+    /// Columns of T.
+    transition: [FilterState; MAX_FILTER_ORDER],
+    /// g_i per stage (zero beyond the method's stages).
+    input_gain: [FilterState; MAX_STAGES],
+}
+
+impl FilterMap {
+    fn new(filter: &ButterworthLowPass, method: RungeKutta, step: f64) -> Self {
+        let zero_z = [0.0; MAX_FILTER_ORDER];
+        let zero_u = [0.0; MAX_STAGES];
+        let mut map = Self {
+            step,
+            transition: [zero_z; MAX_FILTER_ORDER],
+            input_gain: [zero_z; MAX_STAGES],
+        };
+        for (j, column) in map.transition.iter_mut().enumerate() {
+            let mut unit = zero_z;
+            unit[j] = 1.0;
+            filter_rk_step(filter, method, &unit, step, &zero_u, column);
+        }
+        for (i, gain) in map.input_gain.iter_mut().enumerate() {
+            let mut unit = zero_u;
+            unit[i] = 1.0;
+            filter_rk_step(filter, method, &zero_z, step, &unit, gain);
+        }
+        map
+    }
+
+    #[inline(always)]
+    fn apply(&self, z: &FilterState, inputs: &[f64; MAX_STAGES], out: &mut FilterState) {
+        let mut acc = [0.0; MAX_FILTER_ORDER];
+        for (column, &zj) in self.transition.iter().zip(z) {
+            for r in 0..MAX_FILTER_ORDER {
+                acc[r] += column[r] * zj;
+            }
+        }
+        for (gain, &u) in self.input_gain.iter().zip(inputs) {
+            for r in 0..MAX_FILTER_ORDER {
+                acc[r] += gain[r] * u;
+            }
+        }
+        *out = acc;
+    }
+}
+
+/// One classic RK4 step of `ẏ = f(y)`; `f` is called once per stage, in stage order.
+#[inline(always)]
+fn rk4_step<const N: usize>(
+    x: &[f64; N],
+    h: f64,
+    mut f: impl FnMut(&[f64; N], &mut [f64; N]),
+    out: &mut [f64; N],
+) {
+    let mut k1 = [0.0; N];
+    let mut k2 = [0.0; N];
+    let mut k3 = [0.0; N];
+    let mut k4 = [0.0; N];
+    let mut stage = [0.0; N];
     let half = 0.5 * h;
     f(x, &mut k1);
-    for i in 0..STATE_LEN {
+    for i in 0..N {
         stage[i] = x[i] + half * k1[i];
     }
     f(&stage, &mut k2);
-    for i in 0..STATE_LEN {
+    for i in 0..N {
         stage[i] = x[i] + half * k2[i];
     }
     f(&stage, &mut k3);
-    for i in 0..STATE_LEN {
+    for i in 0..N {
         stage[i] = x[i] + h * k3[i];
     }
     f(&stage, &mut k4);
     let sixth = h / 6.0;
-    for i in 0..STATE_LEN {
+    for i in 0..N {
         out[i] = x[i] + sixth * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
     }
 }
 
-/// One step of Butcher's 7-stage sixth-order method for `ẏ = f(y)`.
+/// One step of Butcher's 7-stage sixth-order method for `ẏ = f(y)`; `f` is called once per
+/// stage, in stage order.
 #[inline(always)]
-fn butcher6_step(x: &State, h: f64, f: impl Fn(&State, &mut State), out: &mut State) {
-    let mut k = [[0.0; STATE_LEN]; 7];
-    let mut stage = [0.0; STATE_LEN];
+fn butcher6_step<const N: usize>(
+    x: &[f64; N],
+    h: f64,
+    mut f: impl FnMut(&[f64; N], &mut [f64; N]),
+    out: &mut [f64; N],
+) {
+    let mut k = [[0.0; N]; 7];
+    let mut stage = [0.0; N];
     f(x, &mut k[0]);
     for s in 1..7 {
         let a = &BUTCHER6_A[s];
-        for i in 0..STATE_LEN {
+        for i in 0..N {
             let mut acc = 0.0;
             for j in 0..s {
                 acc += a[j] * k[j][i];
@@ -1181,7 +1361,7 @@ fn butcher6_step(x: &State, h: f64, f: impl Fn(&State, &mut State), out: &mut St
         }
         f(&stage, &mut k[s]);
     }
-    for i in 0..STATE_LEN {
+    for i in 0..N {
         let mut acc = 0.0;
         for j in 0..7 {
             acc += BUTCHER6_B[j] * k[j][i];

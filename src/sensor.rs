@@ -5,9 +5,10 @@
 //! decays only like 1/f. Point samples at 51.2 kHz would fold that high-frequency content back
 //! into the band of interest. A real accelerometer chain low-passes before sampling; this module
 //! is that low-pass, written as a state-space system `ż = A z + B u` so the integrator of
-//! [`crate::dynamics`] advances it in the same RK4 stages as the mechanics (its input ÿ1 is a
-//! function of the mechanical state, and the steps split at the stiffness jumps, so the filter
-//! sees no jump inside a step).
+//! [`crate::dynamics`] advances it with the same Runge–Kutta formula as the mechanics, driven
+//! by ÿ1 at the mechanical stages (its input is a function of the mechanical state, and the
+//! steps split at the stiffness jumps, so the filter sees no jump inside a step). Nothing
+//! feeds back, so the stages need only the mechanics; the filter's step is a linear map.
 //!
 //! # Design (defaults: order 8, cutoff 8 kHz)
 //! A Butterworth of order n, realised as a cascade of n/2 second-order sections
