@@ -549,7 +549,7 @@ mod tests {
     #[test]
     fn invalid_parameters_are_named() {
         let base = GearPairParams::default();
-        let cases: [(GearPairParams, &str); 6] = [
+        let cases: [(GearPairParams, &str); 7] = [
             (
                 GearPairParams {
                     module: -1.0,
