@@ -9,8 +9,6 @@ step() { printf '\n==> %s\n' "$*"; }
 fail() { printf '\ntest.sh: FAILED: %s\n' "$*" >&2; exit 1; }
 
 FMU=target/fmu/PittedGearPair.fmu
-VENV=target/venv
-REQUIREMENTS=tests/fmpy/requirements.txt
 
 step "rustfmt"
 cargo fmt --all -- --check || fail "rustfmt (run cargo fmt --all)"
@@ -30,24 +28,13 @@ cargo run --release -p fmu-build || fail "fmu-build"
 step "build the tvms example"
 cargo build --release --example tvms || fail "cargo build --example tvms"
 
-# The venv is reused as long as the requirements file and the interpreter are unchanged; the
-# stamp is written only after a complete install, so an interrupted install is redone.
-step "python environment ($VENV)"
-stamp="$( { sha256sum "$REQUIREMENTS"; python3 --version; } | sha256sum | cut -d' ' -f1)"
-if [[ ! -x $VENV/bin/python || "$(cat "$VENV/.requirements-stamp" 2>/dev/null)" != "$stamp" ]]; then
-    rm -rf "$VENV"
-    python3 -m venv "$VENV" || fail "python3 -m venv (on Debian: apt-get install python3-venv)"
-    "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r "$REQUIREMENTS" \
-        || fail "pip install -r $REQUIREMENTS"
-    echo "$stamp" > "$VENV/.requirements-stamp"
-else
-    echo "reusing $VENV (requirements unchanged)"
-fi
+step "python environment (scripts/venv.sh)"
+PYTHON="$(bash scripts/venv.sh)" || fail "python environment (scripts/venv.sh)"
 
 step "fmpy suite (tests/fmpy) against $FMU"
 rc=0
 PGP_FMU="$PWD/$FMU" PGP_TVMS_EXAMPLE="$PWD/target/release/examples/tvms" \
-    "$VENV/bin/python" -m pytest tests/fmpy || rc=$?
+    "$PYTHON" -m pytest tests/fmpy || rc=$?
 case $rc in
     0) ;;
     5) fail "pytest collected no tests in tests/fmpy" ;;
