@@ -23,10 +23,11 @@ step "pack the FMU ($FMU)"
 cargo run --release -p fmu-build || fail "fmu-build"
 [[ -f $FMU ]] || fail "fmu-build did not write $FMU"
 
-# The TVMS equality test compares the FMU with this example's output; build it here so the
-# test itself only runs it.
-step "build the tvms example"
-cargo build --release --example tvms || fail "cargo build --example tvms"
+# The TVMS equality test compares the FMU with the tvms example's output and the report test
+# runs the report generator, which uses it and report_facts; build them here so the tests only
+# run them.
+step "build the tvms and report_facts examples"
+cargo build --release --example tvms --example report_facts || fail "cargo build --example tvms --example report_facts"
 
 step "python environment (scripts/venv.sh)"
 PYTHON="$(bash scripts/venv.sh)" || fail "python environment (scripts/venv.sh)"
