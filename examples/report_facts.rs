@@ -15,7 +15,7 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use pitted_gear_pair::geometry::{GearPair, GearPairParams};
 use pitted_gear_pair::pitting::{PitLayout, PitShape, PittingLevel};
-use pitted_gear_pair::tvms::{MeshStiffnessTable, TvmsOptions};
+use pitted_gear_pair::tvms::{MeshStiffness, MeshStiffnessTable, TvmsOptions};
 
 #[derive(Parser, Debug)]
 #[command(about = "Geometry and pit-window facts as JSON, for the report")]
@@ -50,12 +50,26 @@ fn main() -> Result<()> {
             .with_context(|| format!("no flank point at height {height_mm} mm"))
     };
 
+    // Where the layers touch the pit width is zero, but the beam terms still see the pits below
+    // the contact point: the reduction there is sampled exactly, not off a table of angles
+    // (the width has square-root edges, so a neighbouring sample would overstate it).
+    let touch = angle_at(args.u + args.b)?.to_radians();
+    let k_healthy =
+        MeshStiffnessTable::build(&pair, &PitLayout::healthy(), &TvmsOptions::default())
+            .context("healthy TVMS")?
+            .mesh_stiffness(touch);
     let mut mean = Vec::new();
+    let mut pits = Vec::new();
+    let mut at_touch = Vec::new();
     for level in PittingLevel::ALL {
+        let (layer1, layer2) = level.pits_per_layer();
+        pits.push(format!("\"{level}\": [{layer1}, {layer2}]"));
         let layout = PitLayout::preset(level, &shape, params.face_width);
         let table = MeshStiffnessTable::build(&pair, &layout, &TvmsOptions::default())
             .with_context(|| format!("{level} TVMS"))?;
         mean.push(format!("\"{level}\": {:e}", table.mean_stiffness()));
+        let k = table.mesh_stiffness(touch);
+        at_touch.push(format!("\"{level}\": {:e}", (k_healthy - k) / k_healthy));
     }
 
     let fields = [
@@ -93,6 +107,11 @@ fn main() -> Result<()> {
         .map(|(name, value)| format!("\"{name}\": {value:e}"))
         .collect();
     out.push(format!("\"mean_stiffness\": {{{}}}", mean.join(", ")));
+    out.push(format!("\"pits_per_layer\": {{{}}}", pits.join(", ")));
+    out.push(format!(
+        "\"reduction_at_touch\": {{{}}}",
+        at_touch.join(", ")
+    ));
     println!("{{{}}}", out.join(", "));
     Ok(())
 }

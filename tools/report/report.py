@@ -113,7 +113,6 @@ class LevelTvms:
     intervals: list[list[float]]
     max_reduction: float  # max (k_h - k)/k_h over the engagement
     theta_of_max: float
-    reduction_at_touch: float  # at θ(u + b), where the layers touch
     max_outside: float  # max |Δk|/k_h on [0, θ(u−b)] ∪ [θ(u+3b), end]
     mean_reduction_layer1: float  # mean (k_h - k)/k_h over [θ(u−b), θ(u+b)]
     residual_after: float  # max |Δk|/k_h on [θ(u+3b) + 0.5°, end]: the "nearly overlap" part
@@ -132,7 +131,6 @@ def level_tvms(theta, k, k_h, facts) -> LevelTvms:
         intervals=intervals(theta[on], rel[on] > PIT_FREE_THRESHOLD),
         max_reduction=float(rel[i_max]),
         theta_of_max=float(theta[i_max]),
-        reduction_at_touch=float(np.interp(mid, theta, rel)),
         max_outside=float(np.max(np.abs(rel[outside]))),
         mean_reduction_layer1=float(np.mean(rel[layer1])),
         residual_after=float(np.max(np.abs(rel[after]))),
@@ -290,6 +288,8 @@ def plt_module():
 def draw_spectra(plt, spec: dict, table: list[dict], path: Path, band: tuple[float, float], title: str,
                  harmonics: range):
     freqs = spec["freqs"]
+    # a little room past the band's end, so the sidebands of its last harmonic show
+    band = (band[0], band[1] + 0.02 * (band[1] - band[0]))
     sel = (freqs >= band[0]) & (freqs <= band[1])
     fig, axes = plt.subplots(len(LEVELS), 1, figsize=(11, 9.5), sharex=True, sharey=True)
     floor = max(min(float(np.min(spec["amp"][lv][sel][spec["amp"][lv][sel] > 0])) for lv in LEVELS), 1e-12)
@@ -313,11 +313,12 @@ def draw_spectra(plt, spec: dict, table: list[dict], path: Path, band: tuple[flo
         ax.set_ylabel("amplitude [m/s²]")
         ax.set_title(lv, loc="left", fontsize=10, fontweight="bold", color=LEVEL_COLORS[lv], pad=3)
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="upper right", ncol=3, fontsize=9, framealpha=0.9)
+    fig.legend(handles, labels, loc="upper right", bbox_to_anchor=(0.99, 0.965), ncol=3, fontsize=9,
+               framealpha=0.9)
     axes[-1].set_xlabel("frequency [Hz]")
-    axes[-1].set_xlim(band[0], band[1] + 0.02 * (band[1] - band[0]))
-    fig.suptitle(title, fontsize=11, x=0.01, ha="left")
-    fig.tight_layout(rect=(0, 0, 1, 0.955))
+    axes[-1].set_xlim(*band)
+    fig.suptitle(title, fontsize=11, x=0.01, y=0.995, ha="left")
+    fig.tight_layout(rect=(0, 0, 1, 0.94))
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
@@ -334,7 +335,7 @@ def draw_sideband_bars(plt, table: list[dict], path: Path):
             vals = [max(r[lv], floor) for r in rows]
             ax.bar(x + (j - 1.5) * width, vals, width, color=LEVEL_COLORS[lv], label=lv, bottom=0)
         ax.set_yscale("log")
-        ax.set_ylim(bottom=floor)
+        ax.set_ylim(floor, 3 * max(r[lv] for r in table for lv in LEVELS))
         ax.set_xticks(x, [f"{r['hz']:.0f}" for r in rows])
         ax.set_xlabel(f"frequency [Hz] around {n}·f_m = {n * MESH_HZ:.0f} Hz")
         ax.set_title(f"{n}·f_m and its ±1, ±2·f1 sidebands", fontsize=10)
@@ -408,16 +409,16 @@ def statements(tv: dict, table: list[dict], sums: dict) -> list[Statement]:
             f"severe: Δk > {pct(PIT_FREE_THRESHOLD)} of healthy only on {iv(affected)}; pit window edges "
             f"(contact height u−b, u+3b) at {deg(lo)} and {deg(hi)}; max |Δk|/k outside "
             f"[{deg(lo)}, {deg(hi)}]: {pct(max(lv[x]['max_outside'] for x in lv))}",
-            "yes, shifted",
-            f"edges {lo - 15.64:+.2f}° and {hi - 20.05:+.2f}° from the paper's",
+            "yes, shifted" if max(lv[x]["max_outside"] for x in lv) < PIT_FREE_THRESHOLD else "no",
+            f"edges {lo - PAPER['pit_free_1'][1]:+.2f}° and {hi - PAPER['pit_free_2'][0]:+.2f}° from the paper's",
         ),
         Statement(
             "pit-free point",
             "no pitting effect at θ1 = 17.99° (where the two layers touch)",
             f"layers touch at {deg(mid)}; Δk/k there: "
-            + ", ".join(f"{x} {pct(lv[x]['reduction_at_touch'])}" for x in lv),
-            "yes, shifted" if max(abs(lv[x]["reduction_at_touch"]) for x in lv) < PIT_FREE_THRESHOLD else "no",
-            f"{mid - 17.99:+.2f}° from the paper's",
+            + ", ".join(f"{x} {pct(f['reduction_at_touch'][x])}" for x in lv),
+            "yes, shifted" if max(abs(f["reduction_at_touch"][x]) for x in lv) < PIT_FREE_THRESHOLD else "no",
+            f"{mid - PAPER['pit_free_point']:+.2f}° from the paper's",
         ),
         Statement(
             "moderate = severe in the first window",
@@ -445,8 +446,9 @@ def statements(tv: dict, table: list[dict], sums: dict) -> list[Statement]:
             "contact end",
             "the pitted tooth leaves contact at 31.17°",
             f"{deg(end)} (contact ratio {f['contact_ratio']:.6f})",
-            "no",
-            "standard 20° full-depth geometry gives ε = 1.637; 31.17° would need ε = 1.5585",
+            yes_no(abs(end - PAPER["contact_end"]) < 0.05),
+            f"standard {f['pressure_angle_deg']:g}° full-depth geometry gives ε = {f['contact_ratio']:.4f}; "
+            f"{PAPER['contact_end']}° would need ε = {PAPER['contact_end'] / f['mesh_pitch_deg']:.4f}",
         ),
         Statement(
             "pit location u",
@@ -515,6 +517,7 @@ def write_report(out: Path, args, pit: dict, tv: dict, spec: dict, table: list[d
                      + [fmt(sums["severe"] / sums["slight"])])
     stmt_rows = [[s.topic, s.paper, s.model, s.agrees + (f" ({s.note})" if s.note else "")] for s in stmts]
     time_rows = [[k, f"{v:.1f} s"] for k, v in timings.items()]
+    presets = ", ".join(f"{x} = {a} + {b}" for x, (a, b) in f["pits_per_layer"].items())
     alias_text = "; ".join(
         f"{x} {fmt(spl[x]['alias_peak']['hz'], 5)} Hz, {pct(spl[x]['alias_peak']['relative_to_f_m'])} of the f_m line "
         f"(offset {spl[x]['alias_peak']['offset_from_mesh_harmonic_hz']:g} Hz from a mesh harmonic)" for x in LEVELS)
@@ -547,20 +550,20 @@ Angles are pinion angles θ1 from the pitted tooth's entry into contact. "No eff
 - **Reconstructed Table 1.** Face width, bores, masses, bearings, damping and torque are
   placeholders: absolute stiffness and vibration amplitudes are not comparable with the paper,
   only trends, angles and ratios are.
-- **Contact end {deg(f['engagement_deg'])} vs 31.17°.** A standard 18/47, 20°, ha* = 1 pair has
+- **Contact end {deg(f['engagement_deg'])} vs 31.17°.** A standard {f['pinion_teeth']:.0f}/{f['gear_teeth']:.0f}, {f['pressure_angle_deg']:g}°, ha* = {f['addendum_coefficient']:g} pair has
   ε = {f['contact_ratio']:.5f}, i.e. one tooth is in contact for ε·360°/z1 =
-  {deg(f['engagement_deg'])}. The paper's 31.17° would need ε = 1.5585, which standard geometry
+  {deg(f['engagement_deg'])}. The paper's 31.17° would need ε = {PAPER['contact_end'] / f['mesh_pitch_deg']:.4f}, which standard geometry
   does not give (a shortened effective tip, tip relief or a different pressure angle could; the
   paper does not say). The model keeps the standard geometry; it does not tune it to match.
 - **Pit window edges {lo_hi(f)} vs the paper's 15.64° / 17.99° / 20.05°.** The model's edges are the
   angles where the contact height on the pitted tooth equals u − b, u + b and u + 3b; they lie
-  {f['theta_u_minus_b_deg'] - 15.64:+.2f}°, {f['theta_u_plus_b_deg'] - 17.99:+.2f}° and
-  {f['theta_u_plus_3b_deg'] - 20.05:+.2f}° from the paper's. A least-squares fit of the paper's three
+  {f['theta_u_minus_b_deg'] - PAPER['pit_free_1'][1]:+.2f}°, {f['theta_u_plus_b_deg'] - PAPER['pit_free_point']:+.2f}° and
+  {f['theta_u_plus_3b_deg'] - PAPER['pit_free_2'][0]:+.2f}° from the paper's. A least-squares fit of the paper's three
   angles needs a start of contact about 0.5° later than the standard one (gear-model.md §1.3),
   the same kind of shift as the unexplained 31.17°.
-- **Severity presets.** The paper gives no pit counts; slight = 4 pits in layer 1, moderate =
-  8 + 4 in layer 2, severe = 8 + 8 is this project's reading ("slight has half the pits" of
-  moderate in the first window).
+- **Severity presets.** The paper gives no pit counts; {presets} (pits in layer 1 + layer 2,
+  evenly spaced across the face) is this project's reading of "slight has half the pits" of
+  moderate in the first window and "severe has more" beyond it.
 
 ## Time-varying mesh stiffness
 
