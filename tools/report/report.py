@@ -26,7 +26,7 @@ import subprocess
 import sys
 import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -56,6 +56,9 @@ SWEEPS = {
 # Sideband orders shown in the table: n·f_m + k·f1.
 HARMONICS = (1, 2, 3)
 ORDERS = (-2, -1, 0, 1, 2)
+
+# The target paper's pits, mm (u, a, b, depth): the report's defaults.
+PAPER_PIT = {"u": 1.9, "a": 0.3, "b": 0.2, "depth": 0.4}
 
 # The target paper's statements (its abstract and summary, gear-model.md §1.2).
 PAPER = {
@@ -90,8 +93,7 @@ def pit_args(pit: dict) -> list[str]:
 
 def tvms_csv(exe: Path, level: str, pit: dict) -> tuple[np.ndarray, np.ndarray]:
     out = run([str(exe), "--level", level, "--step-deg", str(CSV_STEP_DEG), *pit_args(pit)])
-    rows = [line.split(",") for line in out.splitlines()[1:] if line.strip()]
-    data = np.array(rows, dtype=float)
+    data = np.loadtxt(out.splitlines()[1:], delimiter=",", ndmin=2)
     return data[:, 0], data[:, 1]
 
 
@@ -118,17 +120,24 @@ class LevelTvms:
     residual_after: float  # max |Δk|/k_h on [θ(u+3b) + 0.5°, end]: the "nearly overlap" part
 
 
+def reduction_window(theta, k, k_h, end) -> tuple[np.ndarray, list[list[float]], int]:
+    """(k_h − k)/k_h, the intervals of the engagement [0, end] where it exceeds the threshold,
+    and the index of its maximum on the engagement."""
+    on = theta <= end
+    rel = (k_h - k) / k_h
+    return rel, intervals(theta[on], rel[on] > PIT_FREE_THRESHOLD), int(np.argmax(np.where(on, rel, -np.inf)))
+
+
 def level_tvms(theta, k, k_h, facts) -> LevelTvms:
     lo, mid, hi = (facts[f"theta_u_{s}_deg"] for s in ("minus_b", "plus_b", "plus_3b"))
     end = facts["engagement_deg"]
+    rel, runs, i_max = reduction_window(theta, k, k_h, end)
     on = theta <= end
-    rel = (k_h - k) / k_h
-    i_max = int(np.argmax(np.where(on, rel, -np.inf)))
     outside = on & ((theta < lo) | (theta > hi))
     layer1 = (theta >= lo) & (theta <= mid)
     after = on & (theta >= hi + 0.5)
     return LevelTvms(
-        intervals=intervals(theta[on], rel[on] > PIT_FREE_THRESHOLD),
+        intervals=runs,
         max_reduction=float(rel[i_max]),
         theta_of_max=float(theta[i_max]),
         max_outside=float(np.max(np.abs(rel[outside]))),
@@ -146,26 +155,30 @@ def tvms_stage(args, out: Path, pit: dict) -> dict:
     t1 = time.perf_counter()
 
     progress("stage 2/5: TVMS numbers (report_facts example, tvms CSV of levels and sweeps)")
-    facts = json.loads(run([str(args.facts_example), *pit_args(pit)]))
-    curves = {lv: tvms_csv(args.tvms_example, lv, pit) for lv in LEVELS}
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:  # the work is in the subprocesses
+        facts_job = pool.submit(run, [str(args.facts_example), *pit_args(pit)])
+        level_jobs = {lv: pool.submit(tvms_csv, args.tvms_example, lv, pit) for lv in LEVELS}
+        sweep_jobs = {key: [pool.submit(tvms_csv, args.tvms_example, SWEEP_LEVEL, dict(pit, **{key: v}))
+                            for v in values] for key, values in SWEEPS.items()}
+        facts = json.loads(facts_job.result())
+        curves = {lv: job.result() for lv, job in level_jobs.items()}
+        sweep_curves = {key: [job.result() for job in jobs] for key, jobs in sweep_jobs.items()}
     theta, k_h = curves["healthy"]
     levels = {lv: level_tvms(theta, curves[lv][1], k_h, facts) for lv in LEVELS[1:]}
     lo, mid = facts["theta_u_minus_b_deg"], facts["theta_u_plus_b_deg"]
     layer1 = (theta >= lo) & (theta <= mid)
     mod_vs_sev = float(np.max(np.abs(curves["moderate"][1] - curves["severe"][1])[layer1] / k_h[layer1]))
 
+    # The healthy TVMS does not depend on the pits, so one healthy curve serves every sweep.
     sweeps = {}
     for key, values in SWEEPS.items():
         rows = []
-        for v in values:
-            p = dict(pit, **{key: v})
-            f = json.loads(run([str(args.facts_example), *pit_args(p)]))
-            th, kh = tvms_csv(args.tvms_example, "healthy", p)
-            _, kl = tvms_csv(args.tvms_example, SWEEP_LEVEL, p)
-            lt = level_tvms(th, kl, kh, f)
-            window = lt.intervals[0] if lt.intervals else [math.nan, math.nan]
-            rows.append({"value_mm": v, "window_start_deg": window[0], "window_end_deg": window[-1],
-                         "max_reduction": lt.max_reduction, "theta_of_max_deg": lt.theta_of_max})
+        for v, (th, kl) in zip(values, sweep_curves[key]):
+            rel, runs, i_max = reduction_window(th, kl, k_h, facts["engagement_deg"])
+            rows.append({"value_mm": v,
+                         "window_start_deg": runs[0][0] if runs else math.nan,
+                         "window_end_deg": runs[-1][1] if runs else math.nan,
+                         "max_reduction": float(rel[i_max]), "theta_of_max_deg": float(th[i_max])})
         sweeps[key] = rows
     t2 = time.perf_counter()
     return {
@@ -185,23 +198,56 @@ def tvms_stage(args, out: Path, pit: dict) -> dict:
 
 
 def fmu_signal(job) -> tuple[np.ndarray, float, int]:
-    """Worker (own process): `sensor.a_y` of one pitting level, the FMU run by fmpy's
-    `simulate_fmu` with communication steps of 1/fs; returns the analysed samples after the
-    settling time, the wall time and the number of doStep calls."""
-    from fmpy import read_model_description, simulate_fmu
+    """Worker (own process): `sensor.a_y` of one pitting level, the FMU loaded and stepped by
+    fmpy's `FMU2Slave` in communication steps of 1/fs, the way a user's acquisition script
+    would sample it (fmpy's `simulate_fmu` gives the same samples but its per-step recording
+    costs about a third more). Returns the samples after the settling time, the wall time of
+    the stepping and the number of doStep calls."""
+    import ctypes
+
+    from fmpy import read_model_description
+    from fmpy.fmi2 import FMU2Slave
 
     unzipdir, start_values, fs, settle, n = job
     md = read_model_description(unzipdir)
-    k0 = round(settle * fs)
-    stop = (k0 + n) / fs
-    t0 = time.perf_counter()
-    res = simulate_fmu(unzipdir, model_description=md, start_values=start_values,
-                       stop_time=stop, output_interval=1.0 / fs, output=["sensor.a_y"])
-    wall = time.perf_counter() - t0
-    t = res["time"][k0 : k0 + n]
-    if len(t) != n or abs(t[0] - k0 / fs) > 1e-9:
-        raise RuntimeError(f"unexpected time grid: {len(t)} samples from {t[:1]}")
-    return np.array(res["sensor.a_y"][k0 : k0 + n], dtype=float), wall, k0 + n
+    variables = {v.name: v for v in md.modelVariables}
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="report")
+    fmu.instantiate()
+    try:
+        k0 = round(settle * fs)
+        h = 1.0 / fs
+        fmu.setupExperiment(startTime=0.0, stopTime=(k0 + n - 1) * h)
+        for name, value in start_values.items():
+            v = variables[name]
+            if v.type in ("Integer", "Enumeration"):
+                fmu.setInteger([v.valueReference], [int(value)])
+            else:
+                fmu.setReal([v.valueReference], [float(value)])
+        fmu.enterInitializationMode()
+        fmu.exitInitializationMode()
+        x = np.empty(n)
+        # fmpy's bound FMI functions (they raise FMICallException on a bad status), with
+        # preallocated buffers: the loop is the cost of the report, ~2/3 of it is Python.
+        do_step, get_real, component = fmu.fmi2DoStep, fmu.fmi2GetReal, fmu.component
+        vr = (ctypes.c_uint * 1)(variables["sensor.a_y"].valueReference)
+        value = (ctypes.c_double * 1)()
+        # Communication points i·h and step sizes (i+1)·h − i·h, as simulate_fmu makes them, so
+        # both give the same samples bit for bit; samples at t = (k0 + j)·h, j = 0 .. n−1.
+        t0 = time.perf_counter()
+        for i in range(k0):
+            do_step(component, i * h, (i + 1) * h - i * h, 1)
+        for j in range(n):
+            get_real(component, vr, 1, value)
+            x[j] = value[0]
+            if j + 1 < n:
+                i = k0 + j
+                do_step(component, i * h, (i + 1) * h - i * h, 1)
+        wall = time.perf_counter() - t0
+        fmu.terminate()
+    finally:
+        fmu.freeInstance()
+    return x, wall, k0 + n - 1
 
 
 def spectra_stage(args, pit: dict) -> dict:
@@ -223,7 +269,9 @@ def spectra_stage(args, pit: dict) -> dict:
     md = read_model_description(unzipdir)
     sensor = {v.name: (v.start, v.unit or "") for v in md.modelVariables
               if v.name.startswith("sensor.") and v.causality == "parameter"}
-    pit_values = {f"pitting.{k}": pit[k] * 1e-3 for k in ("u", "a", "b", "depth")}
+    # Pit sizes go to the FMU only where they differ from the report's defaults (the paper's),
+    # so a default run uses the FMU's own start values, as a user's script would.
+    pit_values = {f"pitting.{k}": pit[k] / 1000 for k in PAPER_PIT if pit[k] != PAPER_PIT[k]}
     jobs = [(unzipdir, {"pitting.level": PITTING_LEVELS[lv], **pit_values}, args.fs, args.settle, n)
             for lv in LEVELS]
     with ProcessPoolExecutor(max_workers=args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
@@ -682,7 +730,7 @@ def main(argv=None) -> int:
     p.add_argument("--settle", type=float, default=0.5, help="discarded start transient, s")
     p.add_argument("--fs", type=float, default=PAPER["fs"], help="sampling rate, Hz")
     p.add_argument("--jobs", type=int, default=2, help="parallel fmpy processes")
-    for k, v in (("u", 1.9), ("a", 0.3), ("b", 0.2), ("depth", 0.4)):
+    for k, v in PAPER_PIT.items():
         p.add_argument(f"--{k}", type=float, default=v, help=f"pit {k}, mm (TVMS and FMU)")
     args = p.parse_args(argv)
     for exe in (args.tvms_example, args.facts_example):
