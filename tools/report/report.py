@@ -21,6 +21,7 @@ import base64
 import json
 import math
 import multiprocessing
+import os
 import re
 import subprocess
 import sys
@@ -56,6 +57,10 @@ SWEEPS = {
 # Sideband orders shown in the table: n·f_m + k·f1.
 HARMONICS = (1, 2, 3)
 ORDERS = (-2, -1, 0, 1, 2)
+
+# A steeper accelerometer filter for the alias check of the spectra stage: passband flat to
+# 10·f_m (gain 0.9998 at 5.4 kHz), aliases from near 51.2 kHz attenuated ~(46/8)^8 ≈ 10^6.
+ALIAS_CHECK_SENSOR = {"sensor.order": 8, "sensor.cutoff": 8000.0}
 
 # The target paper's pits, mm (u, a, b, depth): the report's defaults.
 PAPER_PIT = {"u": 1.9, "a": 0.3, "b": 0.2, "depth": 0.4}
@@ -274,9 +279,16 @@ def spectra_stage(args, pit: dict) -> dict:
     pit_values = {f"pitting.{k}": pit[k] / 1000 for k in PAPER_PIT if pit[k] != PAPER_PIT[k]}
     jobs = [(unzipdir, {"pitting.level": PITTING_LEVELS[lv], **pit_values}, args.fs, args.settle, n)
             for lv in LEVELS]
+    # The alias check: the healthy pair once more, 1 s, behind a steeper accelerometer filter.
+    check_n = round(min(1.0, args.duration) * args.fs)
+    jobs.append((unzipdir, {"pitting.level": 0, **ALIAS_CHECK_SENSOR}, args.fs, args.settle, check_n))
+    load = [os.getloadavg()[0]]
     with ProcessPoolExecutor(max_workers=args.jobs, mp_context=multiprocessing.get_context("spawn")) as pool:
         results = list(pool.map(fmu_signal, jobs))
+    load.append(os.getloadavg()[0])
     wall = time.perf_counter() - t0
+    check, _, _ = results.pop()
+    check_freqs, check_amp = amplitude_spectrum(check - check.mean(), args.fs)
     spectra, per_level = {}, {}
     for lv, (x, seconds, steps) in zip(LEVELS, results):
         if not np.all(np.isfinite(x)):
@@ -286,7 +298,9 @@ def spectra_stage(args, pit: dict) -> dict:
         per_level[lv] = {"seconds": seconds, "do_steps": steps, "us_per_step": 1e6 * seconds / steps,
                          "rms": float(np.std(x)), "alias_peak": off_grid_peak(freqs, amp, (500.0, 2000.0))}
     return {"freqs": freqs, "amp": spectra, "per_level": per_level, "seconds": wall,
-            "df": float(freqs[1]), "sensor": sensor}
+            "df": float(freqs[1]), "sensor": sensor, "load_average": load,
+            "alias_check": {"sensor": ALIAS_CHECK_SENSOR, "seconds_analysed": check_n / args.fs,
+                            **off_grid_peak(check_freqs, check_amp, (500.0, 2000.0))}}
 
 
 def line_amplitude(freqs: np.ndarray, amp: np.ndarray, hz: float) -> float:
@@ -298,7 +312,8 @@ def sideband_table(spec: dict) -> list[dict]:
     for n in HARMONICS:
         for k in ORDERS:
             f = n * MESH_HZ + k * SHAFT_HZ
-            name = f"{n}f_m" if k == 0 else f"{n}f_m {'+' if k > 0 else '−'} {abs(k)}f1"
+            base = "f_m" if n == 1 else f"{n}f_m"
+            name = base if k == 0 else f"{base} {'+' if k > 0 else '−'} {abs(k)}f1"
             rows.append({"line": name, "harmonic": n, "order": k, "hz": f,
                          **{lv: line_amplitude(spec["freqs"], spec["amp"][lv], f) for lv in LEVELS}})
     return rows
@@ -566,9 +581,25 @@ def write_report(out: Path, args, pit: dict, tv: dict, spec: dict, table: list[d
     stmt_rows = [[s.topic, s.paper, s.model, s.agrees + (f" ({s.note})" if s.note else "")] for s in stmts]
     time_rows = [[k, f"{v:.1f} s"] for k, v in timings.items()]
     presets = ", ".join(f"{x} = {a} + {b}" for x, (a, b) in f["pits_per_layer"].items())
-    alias_text = "; ".join(
-        f"{x} {fmt(spl[x]['alias_peak']['hz'], 5)} Hz, {pct(spl[x]['alias_peak']['relative_to_f_m'])} of the f_m line "
-        f"(offset {spl[x]['alias_peak']['offset_from_mesh_harmonic_hz']:g} Hz from a mesh harmonic)" for x in LEVELS)
+    peaks = [spl[x]["alias_peak"] for x in LEVELS]
+    rel = [p["relative_to_f_m"] for p in peaks]
+    rel_range = sorted({pct(p["relative_to_f_m"]) for p in peaks})
+    alias_text = (" and ".join(sorted({f"{p['hz']:g} Hz" for p in peaks})) + " with "
+                  + " to ".join([rel_range[0], rel_range[-1]] if len(rel_range) > 1 else rel_range)
+                  + " of the f_m line (offset "
+                  + " and ".join(sorted({f"{p['offset_from_mesh_harmonic_hz']:g} Hz" for p in peaks}))
+                  + " from a mesh harmonic)")
+    ac = spec["alias_check"]
+    check_text = (", ".join(f"`{k}` = {v:g}" for k, v in ac["sensor"].items())
+                  + f" (healthy, {ac['seconds_analysed']:g} s analysed) brings it down to {fmt(ac['amplitude'])} m/s² "
+                  f"at {ac['hz']:g} Hz, {pct(ac['relative_to_f_m'])} of the f_m line")
+    healthy_2 = max(r["healthy"] / next(q["healthy"] for q in table if q["harmonic"] == r["harmonic"] and q["order"] == 0)
+                    for r in table if abs(r["order"]) == 2)
+    k_60 = next(k for k in range(1, 1000)
+                if round((k * args.fs) % MESH_HZ, 6) in (2 * SHAFT_HZ, MESH_HZ - 2 * SHAFT_HZ))
+    check_text = (", ".join(f"`{k}` = {v:g}" for k, v in ac["sensor"].items())
+                  + f" (healthy, {ac['seconds_analysed']:g} s analysed) brings it down to {fmt(ac['amplitude'])} m/s² "
+                  f"at {ac['hz']:g} Hz, {pct(ac['relative_to_f_m'])} of the f_m line")
     sensor_text = ", ".join(f"`{k}` = {v[0]} {v[1]}".strip() for k, v in spec["sensor"].items()) or "no sensor parameters found"
     speed = ", ".join(f"{x} {spl[x]['us_per_step']:.1f} µs" for x in LEVELS)
 
@@ -659,15 +690,19 @@ bin). Single-sided amplitude 2|X|/N. The paper's experiment recorded {PAPER['rec
 *`spectra_zoom.png`: [500, 2000] Hz, the paper's experimental band.*
 
 **Lines off the 30 Hz grid are aliases.** No mesh harmonic or pitting sideband of the pinion can
-lie off the grid of multiples of {SHAFT_HZ:g} Hz. The largest such line in [500, 2000] Hz is, per
-level: {alias_text}. These are mesh harmonics above the Nyquist frequency folded back by the
+lie off the grid of multiples of {SHAFT_HZ:g} Hz. Over the four levels, the largest such line in
+[500, 2000] Hz is at {alias_text}. These are mesh harmonics above the Nyquist frequency folded back by the
 sampling: {args.fs:g} Hz mod {MESH_HZ:g} Hz = {args.fs % MESH_HZ:g} Hz, so harmonics near multiples
 of the sampling rate land at n·f_m ± {args.fs % MESH_HZ:g} Hz and n·f_m ± {MESH_HZ - args.fs % MESH_HZ:g} Hz
 (and their multiples), which is where they are. The FMU's accelerometer filter ({sensor_text})
 attenuates them but not completely, because the pinion's acceleration has far more energy in the
 high mesh harmonics (near the highest natural frequency) than at f_m. They cannot fall on the
-30 Hz grid ({args.fs:g} mod {SHAFT_HZ:g} = {args.fs % SHAFT_HZ:g} Hz), so the sideband table below is
-not affected; a lower filter cutoff would suppress them.
+30 Hz grid ({args.fs:g} mod {SHAFT_HZ:g} = {args.fs % SHAFT_HZ:g} Hz), so the ±1·f1 sidebands of the table below
+are not affected. The ±2·f1 lines of the healthy pair (at most {pct(healthy_2)} of their mesh line) are
+such residues: {k_60} × {args.fs:g} Hz lies {2 * SHAFT_HZ:g} Hz from a multiple of f_m, so harmonics near
+it fold onto n·f_m ± {2 * SHAFT_HZ:g} Hz, attenuated by the filter at ~{k_60 * args.fs / 1000:g} kHz. The check run
+with a steeper filter, {check_text}: the lines are aliases, and a user who needs a clean
+spectrum sets the filter accordingly.
 
 ![sidebands](sidebands_bar.png)
 
@@ -681,7 +716,10 @@ Amplitudes of `sensor.a_y` [m/s²]:
 
 {markdown_table(["stage", "wall time"], time_rows)}
 
-fmpy cost per doStep (incl. its recording): {speed}; {args.jobs} levels in parallel.
+fmpy cost per communication step (doStep + getReal of `sensor.a_y`, both through fmpy):
+{speed}; {args.jobs} processes in parallel on {os.cpu_count()} cores; 1-minute load average
+{spec['load_average'][0]:.1f} before and {spec['load_average'][1]:.1f} after the spectra stage
+(other work on the machine slows this stage in proportion). Total: {sum(timings.values()):.1f} s.
 """
     (out / "report.md").write_text(md)
     return md
