@@ -54,6 +54,9 @@ SWEEPS = {
     "a": [0.1, 0.2, 0.3, 0.4, 0.5],
     "b": [0.1, 0.15, 0.2, 0.25, 0.3],
 }
+# What a run writes besides report.md, report.html and results.json.
+FIGURES = ("tvms_levels.png", "tvms_sweep_u.png", "tvms_sweep_a.png", "tvms_sweep_b.png",
+           "spectra_full.png", "spectra_zoom.png", "sidebands_bar.png")
 # Sideband orders shown in the table: n·f_m + k·f1.
 HARMONICS = (1, 2, 3)
 ORDERS = (-2, -1, 0, 1, 2)
@@ -779,6 +782,9 @@ def main(argv=None) -> int:
         raise SystemExit(f"report: --duration must hold whole pinion revolutions (k/30 s), got {args.duration}")
     out = args.out
     out.mkdir(parents=True, exist_ok=True)
+    # No figure or report of an earlier run may pass for this one's.
+    for old in (out / n for n in (*FIGURES, "report.md", "report.html", "results.json")):
+        old.unlink(missing_ok=True)
     pit = {"u": args.u, "a": args.a, "b": args.b, "depth": args.depth}
 
     t_start = time.perf_counter()
@@ -798,6 +804,10 @@ def main(argv=None) -> int:
     draw_sideband_bars(plt, table, out / "sidebands_bar.png")
     t_fig = time.perf_counter() - t
 
+    missing = [name for name in FIGURES if not (out / name).is_file()]
+    if missing:
+        raise SystemExit(f"report: figures not written: {', '.join(missing)}")
+
     progress("stage 5/5: report.md, report.html, results.json")
     stmts = statements(tv, table, sums)
     timings = {"TVMS figures": tv["seconds"]["figures"], "TVMS numbers": tv["seconds"]["numbers"],
@@ -812,7 +822,7 @@ def main(argv=None) -> int:
         "fmpy": spec["per_level"],
         "statements": [vars(s) for s in stmts],
         "timings_s": timings,
-        "figures": sorted(x.name for x in out.glob("*.png")),
+        "figures": [name for name in FIGURES if (out / name).is_file()],
     }
     (out / "results.json").write_text(json.dumps(results, indent=1))
     total = time.perf_counter() - t_start
