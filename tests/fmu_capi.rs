@@ -121,6 +121,13 @@ fn masses_follow_the_geometry_until_set() {
     assert_eq!(s.setup(0.0, None), OK);
     assert_eq!(unsafe { (s.api.enter_initialization_mode)(s.c) }, OK);
     let m1 = s.real(vr::PINION_MASS);
+    let pair = pitted_gear_pair::geometry::GearPair::new(Default::default()).unwrap();
+    let physics = pitted_gear_pair::dynamics::DynamicsParams::from_geometry(&pair, 7850.0);
+    assert_eq!(
+        m1, physics.pinion_mass,
+        "the dynamics' own annulus defaults"
+    );
+    assert_eq!(s.real(vr::GEAR_INERTIA), physics.gear_inertia);
     assert!((m1 - 0.3784).abs() < 1e-4, "annulus mass {m1}");
     assert_eq!(s.set_real(vr::FACE_WIDTH, 0.04), OK);
     assert!(
@@ -174,6 +181,25 @@ fn a_serialized_state_continues_bit_exactly_in_a_fresh_instance() {
         assert_eq!(slave().restore(&b), ERROR, "flip at {i}");
     }
     assert_eq!(slave().restore(&blob[..blob.len() / 2]), ERROR);
+}
+
+#[test]
+fn tables_are_built_once_and_reused_when_the_parameters_are_unchanged() {
+    let s = slave();
+    assert_eq!(s.initialize(), OK);
+    let before = model(&s).stiffness_table().unwrap() as *const _;
+    let blob = s.serialize();
+    run(&s, 0.0, 10);
+    assert_eq!(s.restore(&blob), OK);
+    let after = model(&s).stiffness_table().unwrap() as *const _;
+    assert_eq!(before, after, "same parameters: the table is not rebuilt");
+    // A snapshot with other fixed parameters rebuilds.
+    let other = slave();
+    assert_eq!(other.set_integer(vr::PITTING_LEVEL, 1), OK);
+    assert_eq!(other.initialize(), OK);
+    assert_eq!(s.restore(&other.serialize()), OK);
+    assert_eq!(model(&s).layout().unwrap().pits().len(), 4);
+    assert_ne!(model(&s).stiffness_table().unwrap() as *const _, before);
 }
 
 #[test]
