@@ -61,9 +61,10 @@ FIGURES = ("tvms_levels.png", "tvms_sweep_u.png", "tvms_sweep_a.png", "tvms_swee
 HARMONICS = (1, 2, 3)
 ORDERS = (-2, -1, 0, 1, 2)
 
-# A steeper accelerometer filter for the alias check of the spectra stage: passband flat to
-# 10·f_m (gain 0.9998 at 5.4 kHz), aliases from near 51.2 kHz attenuated ~(46/8)^8 ≈ 10^6.
-ALIAS_CHECK_SENSOR = {"sensor.order": 8, "sensor.cutoff": 8000.0}
+# A lower accelerometer cutoff for the alias check of the spectra stage: an alias near 51.2 kHz
+# drops with the filter's gain there, ~(f_c)^order, while a line of the gear pair in
+# [500, 2000] Hz keeps its amplitude (gain > 0.999 up to 2 kHz).
+ALIAS_CHECK_SENSOR = {"sensor.order": 8, "sensor.cutoff": 6000.0}
 
 # The target paper's pits, mm (u, a, b, depth): the report's defaults.
 PAPER_PIT = {"u": 1.9, "a": 0.3, "b": 0.2, "depth": 0.4}
@@ -282,7 +283,7 @@ def spectra_stage(args, pit: dict) -> dict:
     pit_values = {f"pitting.{k}": pit[k] / 1000 for k in PAPER_PIT if pit[k] != PAPER_PIT[k]}
     jobs = [(unzipdir, {"pitting.level": PITTING_LEVELS[lv], **pit_values}, args.fs, args.settle, n)
             for lv in LEVELS]
-    # The alias check: the healthy pair once more, 1 s, behind a steeper accelerometer filter.
+    # The alias check: the healthy pair once more, 1 s, behind a lower accelerometer cutoff.
     check_n = round(min(1.0, args.duration) * args.fs)
     jobs.append((unzipdir, {"pitting.level": 0, **ALIAS_CHECK_SENSOR}, args.fs, args.settle, check_n))
     load = [os.getloadavg()[0]]
@@ -704,7 +705,7 @@ high mesh harmonics (near the highest natural frequency) than at f_m. They canno
 are not affected. The ±2·f1 lines of the healthy pair (at most {pct(healthy_2)} of their mesh line) are
 such residues: {k_60} × {args.fs:g} Hz lies {2 * SHAFT_HZ:g} Hz from a multiple of f_m, so harmonics near
 it fold onto n·f_m ± {2 * SHAFT_HZ:g} Hz, attenuated by the filter at ~{k_60 * args.fs / 1000:g} kHz. The check run
-with a steeper filter, {check_text}: the lines are aliases, and a user who needs a clean
+with a lower filter cutoff, {check_text}: the lines are aliases, and a user who needs a clean
 spectrum sets the filter accordingly.
 
 ![sidebands](sidebands_bar.png)
