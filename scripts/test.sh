@@ -9,8 +9,6 @@ step() { printf '\n==> %s\n' "$*"; }
 fail() { printf '\ntest.sh: FAILED: %s\n' "$*" >&2; exit 1; }
 
 FMU=target/fmu/PittedGearPair.fmu
-VENV=target/venv
-REQUIREMENTS=tests/fmpy/requirements.txt
 
 step "rustfmt"
 cargo fmt --all -- --check || fail "rustfmt (run cargo fmt --all)"
@@ -35,29 +33,19 @@ cargo run --release -p drivetrain-ssp || fail "drivetrain-ssp (DcMotor.fmu, Load
 step "valgrind memcheck of the FMU binary (scripts/valgrind.sh)"
 bash scripts/valgrind.sh target/release/libpitted_gear_pair.so || fail "valgrind memcheck"
 
-# The TVMS equality test compares the FMU with this example's output; build it here so the
-# test itself only runs it.
-step "build the tvms example"
-cargo build --release --example tvms || fail "cargo build --example tvms"
+# The TVMS equality test compares the FMU with the tvms example's output and the report test
+# runs the report generator, which uses it and report_facts; build them here so the tests only
+# run them.
+step "build the tvms and report_facts examples"
+cargo build --release --example tvms --example report_facts || fail "cargo build --example tvms --example report_facts"
 
-# The venv is reused as long as the requirements file and the interpreter are unchanged; the
-# stamp is written only after a complete install, so an interrupted install is redone.
-step "python environment ($VENV)"
-stamp="$( { sha256sum "$REQUIREMENTS"; python3 --version; } | sha256sum | cut -d' ' -f1)"
-if [[ ! -x $VENV/bin/python || "$(cat "$VENV/.requirements-stamp" 2>/dev/null)" != "$stamp" ]]; then
-    rm -rf "$VENV"
-    python3 -m venv "$VENV" || fail "python3 -m venv (on Debian: apt-get install python3-venv)"
-    "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check -r "$REQUIREMENTS" \
-        || fail "pip install -r $REQUIREMENTS"
-    echo "$stamp" > "$VENV/.requirements-stamp"
-else
-    echo "reusing $VENV (requirements unchanged)"
-fi
+step "python environment (scripts/venv.sh)"
+PYTHON="$(bash scripts/venv.sh)" || fail "python environment (scripts/venv.sh)"
 
 step "fmpy suite (tests/fmpy) against $FMU"
 rc=0
 PGP_FMU="$PWD/$FMU" PGP_TVMS_EXAMPLE="$PWD/target/release/examples/tvms" \
-    "$VENV/bin/python" -m pytest tests/fmpy || rc=$?
+    "$PYTHON" -m pytest tests/fmpy || rc=$?
 case $rc in
     0) ;;
     5) fail "pytest collected no tests in tests/fmpy" ;;
