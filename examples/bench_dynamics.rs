@@ -54,7 +54,8 @@ impl Scenario {
             max_step,
             ..DynamicsParams::from_geometry(&self.pair, STEEL_DENSITY)
         };
-        let mut d = GearDynamics::from_table(&self.pair, self.table.clone(), self.healthy_mean, params)?;
+        let mut d =
+            GearDynamics::from_table(&self.pair, self.table.clone(), self.healthy_mean, params)?;
         let t1 = 20.0;
         let t2 = -t1 * self.pair.gear().base_radius() / self.pair.pinion().base_radius();
         d.initialize(0.0, 2.0 * PI * 30.0, t1, t2)?;
@@ -92,10 +93,10 @@ fn main() -> Result<()> {
         "10 s at 51.2 kHz = {steps} communication steps, severe pitting, median of {runs} runs"
     );
     for (method, max_step) in [
-        (RungeKutta::Classic4, 5e-6),
-        (RungeKutta::Butcher6, 1e-5),
-        (RungeKutta::Butcher6, 7.5e-6),
         (RungeKutta::Butcher6, 5e-6),
+        (RungeKutta::Butcher6, 7.5e-6),
+        (RungeKutta::Classic4, 5e-6),
+        (RungeKutta::Classic4, 2.5e-6),
     ] {
         let mut times = Vec::with_capacity(runs);
         let mut cpu = Vec::with_capacity(runs);
