@@ -426,6 +426,11 @@ pub struct Package {
     pub cargo_package: String,
     /// The library's crate name (cargo writes `lib<lib_name>.so`), e.g. `pitted_gear_pair`.
     pub lib_name: String,
+    /// The package whose binary runs the packer (its `env!("CARGO_PKG_NAME")`). The nested
+    /// `cargo build` names it too, so Cargo resolves features exactly as for the command that
+    /// is running: otherwise host crates (proc macros) get other features, the library other
+    /// hashes, and the two builds overwrite each other's unhashed `lib<name>.so` on every run.
+    pub packer_package: String,
     /// The workspace's target directory.
     pub target_dir: PathBuf,
     /// Skip `cargo build` (the `.so` is already built).
@@ -444,7 +449,14 @@ pub fn build_cdylib(p: &Package) -> Result<PathBuf, PackError> {
     if !p.skip_build {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         let status = Command::new(cargo)
-            .args(["build", "--release", "--lib", "-p", &p.cargo_package])
+            .args([
+                "build",
+                "--release",
+                "-p",
+                &p.cargo_package,
+                "-p",
+                &p.packer_package,
+            ])
             .status()
             .map_err(io("running cargo build"))?;
         if !status.success() {

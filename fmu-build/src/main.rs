@@ -32,6 +32,7 @@ fn main() -> anyhow::Result<()> {
     let path = package::<GearFmu>(&Package {
         cargo_package: "pitted-gear-pair".into(),
         lib_name: "pitted_gear_pair".into(),
+        packer_package: env!("CARGO_PKG_NAME").into(),
         target_dir,
         skip_build: args.iter().any(|a| a == "--skip-build"),
     })?;

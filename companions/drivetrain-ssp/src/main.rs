@@ -17,6 +17,7 @@ fn pack<M: Model>(
     let path = package::<M>(&Package {
         cargo_package: cargo_package.into(),
         lib_name: lib_name.into(),
+        packer_package: env!("CARGO_PKG_NAME").into(),
         target_dir: target_dir.to_path_buf(),
         skip_build: false,
     })
