@@ -7,7 +7,9 @@
 //! internal step, per output, relative to the output's largest magnitude.
 
 use anyhow::Result;
-use pitted_gear_pair::dynamics::{DynamicsParams, GearDynamics, RungeKutta, STEEL_DENSITY};
+use pitted_gear_pair::dynamics::{
+    DynamicsParams, GearDynamics, Integrator, RungeKutta, STEEL_DENSITY,
+};
 use pitted_gear_pair::geometry::{GearPair, GearPairParams};
 use pitted_gear_pair::pitting::{PitLayout, PitShape, PittingLevel};
 use pitted_gear_pair::tvms::{MeshStiffnessTable, TvmsOptions};
@@ -15,6 +17,9 @@ use std::f64::consts::PI;
 use std::time::Instant;
 
 const FS: f64 = 51_200.0;
+
+/// Integrator, Runge–Kutta method, Runge–Kutta steps per internal step.
+type Config = (Integrator, RungeKutta, u32);
 
 /// CPU time of this process, s: on a shared machine it is steadier than wall time.
 fn cpu_time() -> f64 {
@@ -48,9 +53,12 @@ impl Scenario {
         })
     }
 
-    fn model(&self, method: RungeKutta, max_step: f64) -> Result<GearDynamics<MeshStiffnessTable>> {
+    fn model(&self, config: Config, max_step: f64) -> Result<GearDynamics<MeshStiffnessTable>> {
+        let (integrator, method, rk_substeps) = config;
         let params = DynamicsParams {
+            integrator,
             method,
+            rk_substeps,
             max_step,
             ..DynamicsParams::from_geometry(&self.pair, STEEL_DENSITY)
         };
@@ -98,13 +106,19 @@ fn main() -> Result<()> {
     println!(
         "10 s at 51.2 kHz = {steps} communication steps, severe pitting, median of {runs} runs"
     );
+    let taylor = (Integrator::TaylorSeries, RungeKutta::Butcher6, 4);
+    let rk = |method, substeps| (Integrator::RungeKutta, method, substeps);
+    let grid = 1.0 / FS;
     let configs = [
-        (RungeKutta::Butcher6, 5e-6),
-        (RungeKutta::Butcher6, 7.5e-6),
-        (RungeKutta::Classic4, 5e-6),
-        (RungeKutta::Classic4, 2.5e-6),
+        (taylor, grid),
+        (taylor, 2.0 * grid),
+        (rk(RungeKutta::Butcher6, 4), grid),
+        (rk(RungeKutta::Butcher6, 3), grid),
+        (rk(RungeKutta::Classic4, 4), grid),
+        (rk(RungeKutta::Classic4, 8), grid),
     ];
-    for (i, &(method, max_step)) in configs.iter().enumerate() {
+    for (i, &(config, max_step)) in configs.iter().enumerate() {
+        let (integrator, method, substeps) = config;
         if only.is_some_and(|o| o != i) {
             continue;
         }
@@ -112,7 +126,7 @@ fn main() -> Result<()> {
         let mut cpu = Vec::with_capacity(runs);
         let mut stats = None;
         for _ in 0..runs {
-            let mut d = s.model(method, max_step)?;
+            let mut d = s.model(config, max_step)?;
             let t0 = Instant::now();
             let c0 = cpu_time();
             let mut checksum = 0.0;
@@ -132,8 +146,8 @@ fn main() -> Result<()> {
         let stats = stats.expect("runs >= 1");
         // Accuracy over the first second against a 4x finer internal step.
         let acc_steps = FS as usize;
-        let coarse = run(&mut s.model(method, max_step)?, acc_steps, 1)?;
-        let fine = run(&mut s.model(method, max_step / 4.0)?, acc_steps, 1)?;
+        let coarse = run(&mut s.model(config, max_step)?, acc_steps, 1)?;
+        let fine = run(&mut s.model(config, max_step / 4.0)?, acc_steps, 1)?;
         let mut err = [0.0f64; 4];
         let mut scale = [0.0f64; 4];
         for (c, f) in coarse.iter().zip(&fine) {
@@ -143,11 +157,12 @@ fn main() -> Result<()> {
             }
         }
         println!(
-            "{method:?} max_step {max_step:.2e} s: median wall {median:.4} s (min {:.4}), median CPU {median_cpu:.4} s; \
-             {} internal steps ({} at breakpoints, {} secant steps), {:.1} ns CPU/step; \
+            "{integrator:?} ({method:?} x{substeps}) max_step {max_step:.3e} s: median wall {median:.4} s (min {:.4}), median CPU {median_cpu:.4} s; \
+             {} steps ({} Taylor, {} at breakpoints, {} secant steps), {:.1} ns CPU/step; \
              rel. error vs max_step/4: y1 {:.1e}, v1 {:.1e}, dte {:.1e}, sensor {:.1e}",
             times[0],
             stats.substeps,
+            stats.taylor_steps,
             stats.events,
             stats.event_iterations,
             median_cpu / stats.substeps as f64 * 1e9,

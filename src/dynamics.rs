@@ -16,30 +16,40 @@
 //!   negative T2; balanced when T2 = −T1·r_b2/r_b1).
 //!
 //! # Integrator
-//! Explicit Runge–Kutta ([`RungeKutta`]: Butcher's sixth-order method by default, classic RK4
-//! as an option) with fixed internal steps of exactly [`DynamicsParams::max_step`]. The
-//! stiffness is smooth only between tooth entry/exit angles, and θ1 is a state, so each
-//! crossing is a state event: a step that would cross the end of the current
-//! [`ContactSegment`] is replaced by a step to the crossing, whose length is found by secant
-//! iteration (bracketed, bisection as fallback) until θ1 lands on the breakpoint to
-//! max(10⁻¹³ rad, 4 ulp); θ1 is then set to the breakpoint exactly, so the next segment
-//! follows from [`MeshStiffness::segment_at`] alone. Inside every step all stages use the
-//! smooth branch of the segment the step started in.
+//! The internal steps form a grid of fixed steps of [`DynamicsParams::max_step`] (1/51 200 s by
+//! default). Each is integrated by [`Integrator::TaylorSeries`] (the default) or by explicit
+//! Runge–Kutta ([`Integrator::RungeKutta`]: [`DynamicsParams::rk_substeps`] steps of Butcher's
+//! sixth-order method, classic RK4 as an option).
 //!
-//! The accelerometer filter is output-only, so the stages carry the 8 mechanical states alone
-//! and record ÿ1; the filter then takes the same Runge–Kutta step driven by those stage
-//! values, which is the step of the coupled system. For the grid's two step lengths that step
-//! is a precomputed matrix–vector product; the secant search skips it for all but the
-//! accepted iterate.
+//! * **Taylor series.** Between tooth entry/exit angles and pit edges the stiffness is smooth,
+//!   and the model is linear in the state except through k(θ1). `dynamics/cells.rs` tabulates k as
+//!   polynomials of degree 7 on cells of at most 8·10⁻³ rad (fitted to the table to 10⁻⁹ over
+//!   each cell's reach), so the Taylor coefficients of the solution (order 12, `dynamics/taylor.rs`)
+//!   follow from a recurrence; the accelerometer filter is part of the series. A step is as
+//!   long as the internal step unless the fastest eigenvalue ([`DynamicsParams::taylor_h_omega`])
+//!   or the cell's reach asks for equal shorter ones.
+//! * **Breakpoints.** The stiffness jumps at every tooth entry/exit, and θ1 is a state, so each
+//!   crossing is a state event: a step that would cross the end of the current
+//!   [`ContactSegment`] ends exactly there, by Newton's method on the series' θ1 (Taylor) or
+//!   by a bracketed secant iteration on the step length (Runge–Kutta), until θ1 lands on the
+//!   breakpoint to max(10⁻¹³ rad, 4 ulp); θ1 is then set to it exactly and the step continues
+//!   on the next segment. Inside every step the smooth branch of one segment is used.
+//! * **Pit edges.** The pitted tooth's stiffness is continuous but has √-type edges where the
+//!   contact crosses a pit edge (the pit width). [`GearDynamics::from_table`] passes those angles
+//!   ([`pit_edge_angles`]) as smoothness breaks: steps end there as at a breakpoint. The cells
+//!   shrink towards them, and in the last, rough one Runge–Kutta takes over with steps of
+//!   2.5·10⁻⁶ rad of rotation; Runge–Kutta steps within two of them of an edge are 32 times
+//!   shorter. Without this the largest error over a run stops converging (halving the step
+//!   gains 2.7× instead of 64× with Butcher6).
+//! * **Separation.** While a lower bound of δ over a Taylor step stays positive the teeth touch
+//!   throughout; otherwise that step is taken by Runge–Kutta, whose stages apply F = 0 for
+//!   δ ≤ 0 pointwise.
+//! * **Filter in Runge–Kutta steps.** The accelerometer filter is output-only, so the stages
+//!   carry the 8 mechanical states alone and record ÿ1; the filter then takes the same
+//!   Runge–Kutta step driven by those stage values, which is the step of the coupled system
+//!   (for the two usual step lengths a precomputed matrix–vector product).
 //!
-//! The pitted tooth's stiffness is continuous but has √-type edges where the contact crosses
-//! a pit edge (the pit width). [`GearDynamics::from_table`] passes those angles
-//! ([`pit_edge_angles`]) as smoothness breaks: steps end there as at a breakpoint, and
-//! within two steps' rotation of one the step is max_step/32. Without this the largest
-//! error over a run stops converging (halving the step gains 2.7× instead of 64×).
-//!
-//! The internal steps form a grid of their own, anchored at the start, at every breakpoint
-//! and at every change of the torques or of the step length; grid times are
+//! The grid is anchored at the start and at every change of the torques; grid times are
 //! `anchor + n·step` from a counter.
 //! Communication points do not cut that grid: `advance(h)` commits the grid steps that end
 //! by `t + h` and reaches `t + h` itself by a partial step from the last grid point, which is
@@ -51,10 +61,17 @@
 //! digits as the angles grow: after an hour at 30 Hz (θ1 ≈ 7·10⁵ rad) its rounding is
 //! ≈ 4·10⁻¹² m, 2·10⁻⁶ of the static δ.
 
+mod cells;
+mod taylor;
+
 use crate::geometry::GearPair;
 use crate::sensor::{ButterworthLowPass, MAX_FILTER_ORDER, SensorError, SensorParams};
 use crate::tvms::{ContactSegment, MeshStiffness, MeshStiffnessTable};
+use cells::StiffnessCells;
+use std::cell::RefCell;
 use std::f64::consts::TAU;
+use std::sync::Arc;
+use taylor::Series;
 use thiserror::Error;
 
 /// Mechanical state count (θ1, ω1, θ2, ω2, y1, v1, y2, v2).
@@ -94,11 +111,20 @@ const V1: usize = 5;
 const Y2: usize = 6;
 const V2: usize = 7;
 
-/// Step refinement next to a smoothness break (see `GearDynamics::grid_step_at`).
+/// Step refinement next to a smoothness break (see `GearDynamics::rk_step`).
 const KINK_REFINEMENT: f64 = 32.0;
 
-/// Default maximum internal step, s (see [`DynamicsParams::max_step`]).
-pub const DEFAULT_MAX_STEP: f64 = 5.0e-6;
+/// Default internal step, s: one sample of the paper's 51.2 kHz acquisition (see
+/// [`DynamicsParams::max_step`]).
+pub const DEFAULT_MAX_STEP: f64 = 1.0 / 51_200.0;
+
+/// Default Runge–Kutta steps per internal step (see [`DynamicsParams::rk_substeps`]).
+pub const DEFAULT_RK_SUBSTEPS: u32 = 4;
+/// Default largest h·|λ| of a Taylor step (see [`DynamicsParams::taylor_h_omega`]).
+pub const DEFAULT_TAYLOR_H_OMEGA: f64 = 1.35;
+
+/// Most Runge–Kutta steps per internal step.
+pub const MAX_RK_SUBSTEPS: u32 = 1024;
 
 /// Most integrator steps (substeps, breakpoint trials and secant iterates) one
 /// [`GearDynamics::advance`] may take, ≈ 42 s of simulated time at [`DEFAULT_MAX_STEP`]. Without
@@ -197,22 +223,44 @@ pub struct DynamicsParams {
     pub gear_bearing_damping: f64,
     /// Mesh damping ratio ζ (c_m = 2ζ·sqrt(k̄·m_e)), dimensionless.
     pub mesh_damping_ratio: f64,
-    /// Internal step, s (shortened to 1/32 of it next to pit edges). The default 5 µs is
-    /// h·ω_max ≈ 0.32 for the highest natural frequency (10.03 kHz at the default parameters
-    /// and k̄ = 4.237·10⁸ N/m, [`crate::modal`]), 20 steps per period of the fastest mode and
-    /// 370 per mesh period. Convergence study (severe pitting, first second at 51.2 kHz,
-    /// largest error over the run against a 4× finer step, relative to each quantity's
-    /// largest value, `examples/bench_dynamics.rs`): Butcher6 at 10 / 7.5 / 5 µs gives
-    /// 2.4·10⁻⁴ / 4.3·10⁻⁵ / 3.7·10⁻⁶ on ẏ1 (the most sensitive state), 2.2·10⁻⁵ / 1.9·10⁻⁶
-    /// on the accelerometer at 7.5 / 5 µs; RK4 at 5 / 2.5 µs 4.2·10⁻⁴ / 2.6·10⁻⁵ on ẏ1. The sideband
-    /// test (510/570 Hz within 5 % of the exact Fourier amplitudes, lines 10⁻⁴ of the signal)
-    /// passes from Butcher6 at 5 µs or RK4 at 2.5 µs on; coarser steps leave numerical lines
-    /// of 10⁻³ of the mesh line at 480/600 Hz.
+    /// Internal step, s: the grid of committed states, independent of the communication
+    /// points. The default, 1/51 200 s, is one Taylor step (order 14) at h·|λ| ≈ 1.3 for the
+    /// fastest eigenvalue (the highest mode at the largest stiffness); the Taylor integrator
+    /// splits a step into equal substeps when the model is faster or the pinion would rotate
+    /// beyond its stiffness cell. Convergence figures: `examples/bench_dynamics.rs` and the
+    /// README.
     pub max_step: f64,
+    /// How the internal steps are integrated.
+    pub integrator: Integrator,
+    /// Runge–Kutta method of the Runge–Kutta steps (the [`Integrator::RungeKutta`]
+    /// integrator, and the Taylor integrator's steps next to pit edges or when the teeth may
+    /// separate).
+    pub method: RungeKutta,
+    /// Runge–Kutta steps per internal step (shortened 32-fold within two of them of a pit
+    /// edge). The default 4 gives 4.9 µs steps, h·ω = 0.31 for the highest mode.
+    pub rk_substeps: u32,
+    /// Largest h·|λ| of a Taylor step for the fastest eigenvalue λ of the model (the highest
+    /// mode at the largest stiffness, or the filter poles); longer internal steps are split
+    /// into equal Taylor steps. The default 1.35 truncates the order-12 series at
+    /// 1.35^13/13! ≈ 7·10⁻⁹ of that motion per step and lets one step span the default
+    /// internal step.
+    pub taylor_h_omega: f64,
     /// Accelerometer filter.
     pub sensor: SensorParams,
-    /// Runge–Kutta method of the substeps.
-    pub method: RungeKutta,
+}
+
+/// How the internal steps are integrated.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Integrator {
+    /// Taylor series of order 14 on polynomial cells of the stiffness (the default): exact
+    /// splits at tooth entry/exit by Newton's method on the series; Runge–Kutta next to pit
+    /// edges (square-root edges that no polynomial follows), when the teeth may separate,
+    /// and on a stiffness that does not repeat every revolution.
+    #[default]
+    TaylorSeries,
+    /// [`DynamicsParams::rk_substeps`] steps of [`DynamicsParams::method`] per internal
+    /// step everywhere: the reference the Taylor integrator is checked against.
+    RungeKutta,
 }
 
 /// Explicit Runge–Kutta methods available for the substeps; both keep their order across
@@ -257,8 +305,11 @@ impl DynamicsParams {
             gear_bearing_damping: 1.8e3,
             mesh_damping_ratio: 0.07,
             max_step: DEFAULT_MAX_STEP,
-            sensor: SensorParams::default(),
+            integrator: Integrator::default(),
             method: RungeKutta::default(),
+            rk_substeps: DEFAULT_RK_SUBSTEPS,
+            taylor_h_omega: DEFAULT_TAYLOR_H_OMEGA,
+            sensor: SensorParams::default(),
         }
     }
 
@@ -288,6 +339,20 @@ impl DynamicsParams {
         non_negative("gear_bearing_damping", self.gear_bearing_damping)?;
         non_negative("mesh_damping_ratio", self.mesh_damping_ratio)?;
         positive("max_step", self.max_step)?;
+        if !(self.taylor_h_omega > 0.0 && self.taylor_h_omega <= 4.0) {
+            return Err(DynamicsError::InvalidParameter {
+                name: "taylor_h_omega",
+                value: self.taylor_h_omega,
+                reason: "must be in (0, 4]",
+            });
+        }
+        if !(1..=MAX_RK_SUBSTEPS).contains(&self.rk_substeps) {
+            return Err(DynamicsError::InvalidParameter {
+                name: "rk_substeps",
+                value: f64::from(self.rk_substeps),
+                reason: "must be between 1 and 1024",
+            });
+        }
         ButterworthLowPass::new(self.sensor)?;
         Ok(())
     }
@@ -540,8 +605,10 @@ fn over_budget(stats: &IntegratorStats, before: &IntegratorStats, trials: u64) -
 /// Counters of the integrator's work (not part of the state).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct IntegratorStats {
-    /// Accepted RK4 substeps, including those ending on a breakpoint.
+    /// Accepted steps (Taylor and Runge–Kutta), including those ending on a breakpoint.
     pub substeps: u64,
+    /// Of those, Taylor steps.
+    pub taylor_steps: u64,
     /// Breakpoint crossings located.
     pub events: u64,
     /// RK4 steps spent locating them (trial steps and secant iterates).
@@ -571,8 +638,13 @@ pub struct GearDynamics<S: MeshStiffness> {
     geometry: MeshGeometry,
     params: DynamicsParams,
     filter: ButterworthLowPass,
-    /// The filter step as a linear map for the grid's two step lengths (see `grid_step_at`).
+    /// The filter step as a linear map for the two Runge–Kutta step lengths (see `rk_step`).
     filter_maps: [FilterMap; 2],
+    /// The stiffness as polynomial cells for the Taylor steps (`None`: Runge–Kutta only).
+    cells: Option<Arc<StiffnessCells>>,
+    /// Longest Taylor step, s: [`DynamicsParams::taylor_h_omega`] over the fastest
+    /// eigenvalue.
+    taylor_max_step: f64,
     coef: Coefficients,
     pinion_torque: f64,
     gear_torque: f64,
@@ -581,6 +653,10 @@ pub struct GearDynamics<S: MeshStiffness> {
     kinks: Vec<f64>,
     /// The committed internal step grid.
     grid: Grid,
+    /// The Taylor series of the first step from the grid point, once computed: a partial
+    /// step to a communication point evaluates it, and the commit of the grid step sums it.
+    /// Derived data (a function of the grid state), so not part of the snapshot.
+    pending: RefCell<Box<PendingStep>>,
     /// Communication time, s.
     time: f64,
     /// State at `time`, reached from the grid point by a partial step (not committed).
@@ -600,18 +676,73 @@ struct Window {
     end: f64,
 }
 
+/// A Taylor step of a whole internal step from the grid point `steps` (boxed and filled in
+/// place: the series is 2 kB).
+#[derive(Clone, Debug)]
+struct PendingStep {
+    steps: Option<u64>,
+    series: Series,
+}
+
 /// The committed part of the integration: a state on the internal step grid.
 #[derive(Clone, Copy, Debug)]
 struct Grid {
     anchor_time: f64,
     steps: u64,
-    /// Step length since the anchor: max_step, or max_step/KINK_REFINEMENT near a kink.
+    /// Step length since the anchor (max_step).
     step: f64,
     x: State,
     /// Segment and window of `x`.
     segment: ContactSegment,
     window: Window,
 }
+
+/// A state being integrated, with its segment and smooth window.
+#[derive(Clone, Copy, Debug)]
+struct Cursor {
+    x: State,
+    segment: ContactSegment,
+    window: Window,
+}
+
+impl Cursor {
+    fn at(grid: &Grid) -> Self {
+        Self {
+            x: grid.x,
+            segment: grid.segment,
+            window: grid.window,
+        }
+    }
+}
+
+/// Work counters of one `advance`, for its budget.
+struct Work {
+    stats: IntegratorStats,
+    before: IntegratorStats,
+    trials: u64,
+}
+
+/// Result of an attempted Taylor step.
+enum Taylor {
+    /// Taken, of this length (s).
+    Taken(f64),
+    /// Not possible: the stiffness cell is rough (next to a pit edge).
+    Rough,
+    /// Not possible for another reason (no cells, the teeth may separate, the step would
+    /// leave the cell's reach).
+    NotHere,
+}
+
+/// Most Taylor steps one internal step may need for the model's fastest rate; beyond it the
+/// Taylor integrator is not used.
+const MAX_TAYLOR_STEPS_PER_STEP: f64 = 64.0;
+
+/// Most Taylor steps the rest of an internal step may be split into: next to a pit edge,
+/// where the cells are narrowest, about 200 at 30 Hz.
+const MAX_TAYLOR_PIECES: f64 = 1024.0;
+
+/// Rotation of a Runge–Kutta step in a rough cell, rad: an eighth of the narrowest cell.
+const ROUGH_STEP_ANGLE: f64 = cells::MIN_CELL_WIDTH / 8.0;
 
 /// Result of one attempted substep.
 enum Substep {
@@ -665,13 +796,20 @@ impl<S: MeshStiffness> GearDynamics<S> {
             start: segment.start,
             end: segment.end,
         };
+        let rk_step = params.max_step / f64::from(params.rk_substeps);
         let mut dynamics = Self {
             stiffness,
             geometry,
             params,
             filter,
-            filter_maps: [params.max_step, params.max_step / KINK_REFINEMENT]
+            filter_maps: [rk_step, rk_step / KINK_REFINEMENT]
                 .map(|step| FilterMap::new(&filter, params.method, step)),
+            cells: None,
+            taylor_max_step: 0.0,
+            pending: RefCell::new(Box::new(PendingStep {
+                steps: None,
+                series: Series::zeroed(),
+            })),
             coef,
             pinion_torque: 0.0,
             gear_torque: 0.0,
@@ -690,8 +828,30 @@ impl<S: MeshStiffness> GearDynamics<S> {
             window,
             stats: IntegratorStats::default(),
         };
+        dynamics.build_cells();
         dynamics.initialize(0.0, 0.0, 0.0, 0.0)?;
         Ok(dynamics)
+    }
+
+    /// Tabulates the stiffness as polynomial cells (between the segment ends and kinks) for
+    /// the Taylor integrator, and the longest Taylor step the model's fastest eigenvalue
+    /// allows.
+    fn build_cells(&mut self) {
+        self.pending.get_mut().steps = None;
+        if self.params.integrator != Integrator::TaylorSeries
+            || !self.stiffness.repeats_every_revolution()
+        {
+            self.cells = None;
+            return;
+        }
+        let cells = StiffnessCells::build(&self.stiffness, &self.kinks);
+        let rate = fastest_rate(&self.coef, cells.max_stiffness).max(self.filter.fastest_rate());
+        self.taylor_max_step = self.params.taylor_h_omega / rate;
+        // A model far faster than its grid (a near-massless body, say) would take thousands
+        // of Taylor steps per internal step; Runge–Kutta is then the honest tool (it diverges
+        // at once, and the step is refused, instead of crawling).
+        let usable = self.taylor_max_step * MAX_TAYLOR_STEPS_PER_STEP >= self.params.max_step;
+        self.cells = usable.then(|| Arc::new(cells));
     }
 
     /// Starts a run at time 0: θ1 = `pinion_phi_start` (rad), ω1 = `pinion_w_start` (rad/s),
@@ -745,6 +905,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
 
     /// Restarts the internal step grid at the current state.
     fn anchor_grid(&mut self) {
+        self.pending.get_mut().steps = None;
         self.grid = Grid {
             anchor_time: self.time,
             steps: 0,
@@ -768,6 +929,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         kinks.sort_by(f64::total_cmp);
         kinks.dedup();
         self.kinks = kinks;
+        self.build_cells();
         let state = self.state();
         self.set_state(&state);
         Ok(self)
@@ -861,6 +1023,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
     /// Restores a snapshot taken by [`state`](Self::state); the continuation is bit-identical.
     /// A non-finite snapshot is accepted here and reported by the next `advance`.
     pub fn set_state(&mut self, state: &DynamicsState) {
+        self.pending.get_mut().steps = None;
         self.time = state.time;
         self.x[..MECH].copy_from_slice(&state.mechanical());
         self.x[MECH..].copy_from_slice(&state.filter);
@@ -958,92 +1121,279 @@ impl<S: MeshStiffness> GearDynamics<S> {
     /// On a non-finite state or an exhausted work budget nothing is changed.
     fn integrate_to(&mut self, target: f64) -> Integration {
         let mut grid = self.grid;
-        let mut stats = self.stats;
-        let before = self.stats;
-        let mut trials: u64 = 0;
-        let mut switches = 0;
+        let mut work = Work {
+            stats: self.stats,
+            before: self.stats,
+            trials: 0,
+        };
+        let step = grid.step;
+        let pending = self.pending.get_mut();
+        // Where the pending series was computed is only changed by this function, which
+        // recomputes it from the same grid state (deterministic), so even one left by a failed
+        // call is valid.
+        let mut pending_steps = pending.steps;
         loop {
-            if over_budget(&stats, &before, trials) {
-                return Integration::OverBudget;
-            }
-            trials += 1;
-            let step = self.grid_step_at(&grid);
-            if step != grid.step {
-                grid.anchor_time += grid.steps as f64 * grid.step;
-                grid.steps = 0;
-                grid.step = step;
-            }
-            let t_grid = grid.anchor_time + grid.steps as f64 * step;
             let t_next = grid.anchor_time + (grid.steps + 1) as f64 * step;
             if t_next > target {
                 break;
             }
-            match self.substep(
-                self.params.method,
-                &mut grid.x,
-                (&mut grid.segment, &mut grid.window),
-                step,
-                &mut switches,
-                &mut stats,
-            ) {
-                Substep::Full => grid.steps += 1,
-                Substep::Breakpoint(tau) => {
-                    grid.anchor_time = t_grid + tau;
-                    grid.steps = 0;
-                }
+            let mut cursor = Cursor::at(&grid);
+            let result = if pending_steps == Some(grid.steps) {
+                let (xm, xf) = split_mut(&mut cursor.x);
+                self.pending.get_mut().series.end(xm, xf);
+                work.stats.substeps += 1;
+                work.stats.taylor_steps += 1;
+                Integration::Done
+            } else {
+                self.integrate_interval(&mut cursor, step, &mut work)
+            };
+            if result != Integration::Done {
+                return result;
             }
-            if !grid.x.iter().all(|v| v.is_finite()) {
+            if !cursor.x.iter().all(|v| v.is_finite()) {
                 return Integration::NonFinite;
             }
+            (grid.x, grid.segment, grid.window) = (cursor.x, cursor.segment, cursor.window);
+            grid.steps += 1;
         }
-        // The partial step from the grid point to the target, possibly split at a breakpoint.
-        let (mut x, mut segment, mut window) = (grid.x, grid.segment, grid.window);
-        let mut t = grid.anchor_time + grid.steps as f64 * grid.step;
-        while target > t {
-            if over_budget(&stats, &before, trials) {
-                return Integration::OverBudget;
-            }
-            trials += 1;
-            match self.substep(
-                self.params.method,
-                &mut x,
-                (&mut segment, &mut window),
-                target - t,
-                &mut switches,
-                &mut stats,
-            ) {
-                Substep::Full => break,
-                Substep::Breakpoint(tau) => t += tau,
+        // The partial step from the grid point to the target (not committed).
+        let mut cursor = Cursor::at(&grid);
+        let t_grid = grid.anchor_time + grid.steps as f64 * step;
+        if target > t_grid {
+            let fraction = (target - t_grid) / step;
+            let reuse = pending_steps == Some(grid.steps) || {
+                let mut slot = self.pending.borrow_mut();
+                let found = self.whole_step_series(&grid, &mut slot.series);
+                pending_steps = found.then_some(grid.steps);
+                found
+            };
+            let evaluated = reuse && {
+                let slot = self.pending.borrow();
+                let inside = self.series_stays_in_window(&slot.series, &grid.window, fraction);
+                if inside {
+                    let (xm, xf) = split_mut(&mut cursor.x);
+                    slot.series.at(fraction, xm, xf);
+                }
+                inside
+            };
+            if !evaluated {
+                let result = self.integrate_interval(&mut cursor, target - t_grid, &mut work);
+                if result != Integration::Done {
+                    self.pending.get_mut().steps = pending_steps;
+                    return result;
+                }
             }
         }
-        if !x.iter().all(|v| v.is_finite()) {
+        self.pending.get_mut().steps = pending_steps;
+        if !cursor.x.iter().all(|v| v.is_finite()) {
             return Integration::NonFinite;
         }
         self.grid = grid;
-        self.stats = stats;
-        self.x = x;
-        self.segment = segment;
-        self.window = window;
+        self.stats = work.stats;
+        self.x = cursor.x;
+        self.segment = cursor.segment;
+        self.window = cursor.window;
         Integration::Done
     }
 
-    /// Internal step length from a grid point: `max_step`, or `max_step/KINK_REFINEMENT`
-    /// within two steps' rotation of a kink. The TVMS has √-type edges at the kinks, and a
-    /// step next to one has an error ~h^2.5 whatever the method's order; short steps there
-    /// keep that error below the method's own.
-    fn grid_step_at(&self, grid: &Grid) -> f64 {
-        let max_step = self.params.max_step;
-        if self.kinks.is_empty() {
-            return max_step;
+    /// Computes into `series` the Taylor series over the whole internal step from the grid
+    /// point; returns whether one Taylor step may take that step (a smooth cell, no
+    /// separation, within the cell's reach and the window).
+    fn whole_step_series(&self, grid: &Grid, series: &mut Series) -> bool {
+        let Ok((local, longest)) = self.taylor_local(&grid.x, &grid.window) else {
+            return false;
+        };
+        if grid.step > longest {
+            return false;
         }
-        let (theta, zone) = (grid.x[THETA1], 2.0 * grid.x[OMEGA1].abs() * max_step);
-        let (w, s) = (&grid.window, &grid.segment);
+        self.series_into(series, &grid.x, grid.step, &local.stiffness);
+        let (theta_end, _) = series.theta1_at(1.0);
+        let window = &grid.window;
+        series.delta_lower_bound > 0.0
+            && theta_end >= local.reach_lo
+            && theta_end <= local.reach_hi
+            && theta_end < window.end
+            && theta_end >= window.start
+    }
+
+    /// Whether θ1 stays inside `window` up to `fraction` of the series' step.
+    fn series_stays_in_window(&self, series: &Series, window: &Window, fraction: f64) -> bool {
+        let (theta, _) = series.theta1_at(fraction);
+        let (theta_end, _) = series.theta1_at(1.0);
+        let inside = |t: f64| t < window.end && t >= window.start;
+        // θ1 is monotonic over a step unless ω1 ≈ 0, and both ends inside then suffice.
+        inside(theta) && inside(theta_end)
+    }
+
+    #[inline(always)]
+    fn series_into(&self, series: &mut Series, x: &State, h: f64, k: &taylor::LocalStiffness) {
+        let (xm, xf) = split(x);
+        series.compute(
+            &self.coef,
+            (self.pinion_torque, self.gear_torque),
+            &self.filter,
+            xm,
+            xf,
+            h,
+            k,
+        )
+    }
+
+    /// The local stiffness polynomial for a Taylor step from `x` in `window`, and the longest
+    /// step it and the model's fastest rate allow; `None` if a Taylor step is not possible
+    /// there (Runge–Kutta integrator, no cells, a rough cell).
+    #[inline]
+    fn taylor_local(&self, x: &State, window: &Window) -> Result<(cells::Local, f64), Taylor> {
+        let cells = self.cells.as_ref().ok_or(Taylor::NotHere)?;
+        let (theta, omega) = (x[THETA1], x[OMEGA1]);
+        let local = cells.local(theta, window).ok_or(Taylor::Rough)?;
+        let room = if omega >= 0.0 {
+            local.reach_hi - theta
+        } else {
+            theta - local.reach_lo
+        };
+        // 10 % of the room is kept for the change of ω1 within the step.
+        let longest = (0.9 * room / omega.abs()).min(self.taylor_max_step);
+        if longest > 0.0 {
+            Ok((local, longest))
+        } else {
+            Err(Taylor::NotHere)
+        }
+    }
+
+    /// Integrates `cursor` over `len` seconds: Taylor steps where possible, Runge–Kutta
+    /// steps elsewhere, every step that would cross a segment end or kink split there.
+    fn integrate_interval(&self, cursor: &mut Cursor, len: f64, work: &mut Work) -> Integration {
+        let mut remaining = len;
+        let mut switches = 0;
+        while remaining > 0.0 {
+            if over_budget(&work.stats, &work.before, work.trials) {
+                return Integration::OverBudget;
+            }
+            work.trials += 1;
+            let mut h = self.rk_step(cursor);
+            match self.taylor_substep(cursor, remaining, &mut work.stats) {
+                Taylor::Taken(taken) => {
+                    remaining = if taken >= remaining {
+                        0.0
+                    } else {
+                        remaining - taken
+                    };
+                    continue;
+                }
+                // The stiffness has a √-type edge in the cell: Runge–Kutta steps so short
+                // that several cross the cell keep the error of that edge below the Taylor
+                // steps' (the cells there are narrower than a refined step).
+                Taylor::Rough => h = h.min(ROUGH_STEP_ANGLE / cursor.x[OMEGA1].abs()),
+                Taylor::NotHere => {}
+            }
+            let h = h.min(remaining);
+            match self.substep(
+                self.params.method,
+                &mut cursor.x,
+                (&mut cursor.segment, &mut cursor.window),
+                h,
+                &mut switches,
+                &mut work.stats,
+            ) {
+                Substep::Full => remaining = if h >= remaining { 0.0 } else { remaining - h },
+                Substep::Breakpoint(tau) => remaining -= tau,
+            }
+            if !cursor.x[THETA1].is_finite() {
+                return Integration::NonFinite;
+            }
+        }
+        Integration::Done
+    }
+
+    /// One Taylor step of at most `remaining` seconds (the remaining time split into equal
+    /// steps no longer than allowed), ending early on a segment end or kink that it crosses;
+    /// returns the time taken, or `None` (nothing changed) where a Runge–Kutta step must be
+    /// taken instead.
+    fn taylor_substep(
+        &self,
+        cursor: &mut Cursor,
+        remaining: f64,
+        stats: &mut IntegratorStats,
+    ) -> Taylor {
+        let (local, longest) = match self.taylor_local(&cursor.x, &cursor.window) {
+            Ok(found) => found,
+            Err(why) => return why,
+        };
+        let pieces = (remaining / longest).ceil();
+        if pieces > MAX_TAYLOR_PIECES {
+            // A pinion far faster than the cells allow (a runaway speed): Runge–Kutta, whose
+            // breakpoint budget ends such a step quickly.
+            return Taylor::NotHere;
+        }
+        let h = if pieces <= 1.0 {
+            remaining
+        } else {
+            remaining / pieces
+        };
+        let mut series = Series::zeroed();
+        self.series_into(&mut series, &cursor.x, h, &local.stiffness);
+        let theta0 = cursor.x[THETA1];
+        let (theta_end, _) = series.theta1_at(1.0);
+        if !(series.delta_lower_bound > 0.0
+            && theta_end >= local.reach_lo
+            && theta_end <= local.reach_hi)
+        {
+            return Taylor::NotHere;
+        }
+        let window = cursor.window;
+        let (xm, xf) = split_mut(&mut cursor.x);
+        if theta_end < window.end && theta_end >= window.start {
+            series.end(xm, xf);
+            stats.substeps += 1;
+            stats.taylor_steps += 1;
+            return Taylor::Taken(h);
+        }
+        // The step leaves the window: Newton's method on θ1(s) for the crossing.
+        let forward = theta_end >= window.end;
+        let target = if forward { window.end } else { window.start };
+        let tol = breakpoint_tolerance(target);
+        let mut s = ((target - theta0) / (theta_end - theta0)).clamp(0.0, 1.0);
+        let mut converged = false;
+        for _ in 0..16 {
+            let (value, slope) = series.theta1_at(s);
+            let g = value - target;
+            if g.abs() <= tol {
+                converged = true;
+                break;
+            }
+            s = (s - g / slope).clamp(0.0, 1.0);
+        }
+        if !converged || s <= 0.0 {
+            // Only a θ1 that hardly moves does this (ω1 ≈ 0 at the edge); Runge–Kutta copes.
+            return Taylor::NotHere;
+        }
+        series.at(s, xm, xf);
+        cursor.x[THETA1] = target;
+        (cursor.segment, cursor.window) = self.locate(target, forward);
+        stats.substeps += 1;
+        stats.taylor_steps += 1;
+        stats.events += 1;
+        Taylor::Taken(s * h)
+    }
+
+    /// Runge–Kutta step length from `cursor`: `max_step/rk_substeps`, or 1/32 of it within
+    /// two steps' rotation of a kink. The TVMS has √-type edges at the kinks, and a step next
+    /// to one has an error ~h^2.5 whatever the method's order; short steps there keep that
+    /// error below the method's own.
+    fn rk_step(&self, cursor: &Cursor) -> f64 {
+        let step = self.params.max_step / f64::from(self.params.rk_substeps);
+        if self.kinks.is_empty() {
+            return step;
+        }
+        let (theta, zone) = (cursor.x[THETA1], 2.0 * cursor.x[OMEGA1].abs() * step);
+        let (w, s) = (&cursor.window, &cursor.segment);
         let near_end = w.end < s.end && w.end - theta < zone;
         let near_start = w.start > s.start && theta - w.start < zone;
         if near_end || near_start {
-            max_step / KINK_REFINEMENT
+            step / KINK_REFINEMENT
         } else {
-            max_step
+            step
         }
     }
 
@@ -1433,6 +1783,50 @@ fn butcher6_step<const N: usize>(
     }
 }
 
+/// Largest modulus of the eigenvalues of the linearised mechanics at mesh stiffness `k`
+/// (N/m), rad/s: the rate that limits a Taylor step (infinite if it cannot be computed).
+fn fastest_rate(c: &Coefficients, k: f64) -> f64 {
+    // ∂F/∂x for F = k·δ + c_m·δ̇ over (θ1, ω1, θ2, ω2, y1, v1, y2, v2).
+    let mut grad = [0.0; MECH];
+    for (i, g) in [(THETA1, c.rb1), (THETA2, -c.rb2), (Y1, 1.0), (Y2, -1.0)] {
+        grad[i] = k * g;
+    }
+    for (i, g) in [(OMEGA1, c.rb1), (OMEGA2, -c.rb2), (V1, 1.0), (V2, -1.0)] {
+        grad[i] = c.mesh_damping * g;
+    }
+    let mut a = nalgebra::SMatrix::<f64, MECH, MECH>::zeros();
+    for (position, velocity) in [(THETA1, OMEGA1), (THETA2, OMEGA2), (Y1, V1), (Y2, V2)] {
+        a[(position, velocity)] = 1.0;
+    }
+    for j in 0..MECH {
+        a[(OMEGA1, j)] = -c.rb1 * grad[j] * c.inv_i1;
+        a[(OMEGA2, j)] = c.rb2 * grad[j] * c.inv_i2;
+        a[(V1, j)] = -grad[j] * c.inv_m1;
+        a[(V2, j)] = grad[j] * c.inv_m2;
+    }
+    a[(V1, Y1)] -= c.k1 * c.inv_m1;
+    a[(V1, V1)] -= c.c1 * c.inv_m1;
+    a[(V2, Y2)] -= c.k2 * c.inv_m2;
+    a[(V2, V2)] -= c.c2 * c.inv_m2;
+    if !a.iter().all(|v| v.is_finite()) {
+        return f64::INFINITY;
+    }
+    // A bounded Schur iteration: an unbounded one never ends on a degenerate matrix.
+    match nalgebra::Schur::try_new(a, f64::EPSILON, 10_000) {
+        Some(schur) => {
+            schur
+                .complex_eigenvalues()
+                .iter()
+                .map(|l| l.norm())
+                .fold(
+                    0.0,
+                    |m: f64, v| if v.is_nan() { f64::INFINITY } else { m.max(v) },
+                )
+        }
+        None => f64::INFINITY,
+    }
+}
+
 /// Pinion angles (rad, in [0, 2π)) where the contact on the pitted tooth 0 crosses a pit
 /// edge height: there the TVMS is continuous but has √-type edges (the pit width), so the
 /// integrator should split its steps there too ([`GearDynamics::with_smoothness_breaks`]).
@@ -1585,6 +1979,104 @@ mod tests {
         for q in 1..=6 {
             let sum: f64 = (0..7).map(|j| BUTCHER6_B[j] * c[j].powi(q - 1)).sum();
             assert!((sum - 1.0 / q as f64).abs() < 1e-14, "q = {q}");
+        }
+    }
+}
+
+#[cfg(test)]
+mod taylor_tests {
+    use super::*;
+    use crate::geometry::GearPairParams;
+    use crate::pitting::{PitLayout, PitShape, PittingLevel};
+    use crate::tvms::{ConstantStiffness, TvmsOptions};
+
+    fn run<S: MeshStiffness + Clone>(
+        pair: &GearPair,
+        s: S,
+        integrator: Integrator,
+        breaks: &[f64],
+        t_end: f64,
+        max_step: f64,
+    ) -> DynamicsState {
+        let params = DynamicsParams {
+            integrator,
+            max_step,
+            rk_substeps: 16,
+            ..DynamicsParams::default()
+        };
+        let mut d = GearDynamics::new(pair, s, 4.2e8, params)
+            .unwrap()
+            .with_smoothness_breaks(breaks)
+            .unwrap();
+        let t1 = 20.0;
+        let t2 = -t1 * pair.gear().base_radius() / pair.pinion().base_radius();
+        d.initialize(0.1, 2.0 * std::f64::consts::PI * 30.0, t1, t2)
+            .unwrap();
+        // Kick the translations off equilibrium so every mode rings.
+        let mut st = d.state();
+        st.pinion_v_y += 1e-3;
+        st.gear_v_y -= 1e-4;
+        d.restart_from(&st);
+        while d.time() < t_end {
+            d.advance(1.0 / 51_200.0).unwrap();
+        }
+        d.state()
+    }
+
+    fn compare(a: &DynamicsState, b: &DynamicsState) -> f64 {
+        let (a, b) = (a.to_array(), b.to_array());
+        println!("{:?}\n{:?}", &a[1..1 + MECH], &b[1..1 + MECH]);
+        (1..1 + MECH)
+            .map(|i| (a[i] - b[i]).abs() / b[i].abs().max(if i > 4 { 1e-3 } else { 1e-6 }))
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn taylor_matches_runge_kutta_on_constant_stiffness() {
+        let pair = GearPair::new(GearPairParams::default()).unwrap();
+        let k = ConstantStiffness {
+            stiffness: 4e8,
+            pairs_in_contact: 1,
+        };
+        let h = DEFAULT_MAX_STEP;
+        let a = run(&pair, k, Integrator::TaylorSeries, &[], 2e-3, h);
+        let b = run(&pair, k, Integrator::RungeKutta, &[], 2e-3, h);
+        let e = compare(&a, &b);
+        assert!(e < 1e-9, "{e:e}");
+    }
+
+    /// The default pair and its severely pitted TVMS table (shared by the unit tests).
+    pub(crate) fn severe_table() -> (GearPair, MeshStiffnessTable) {
+        let pair = GearPair::new(GearPairParams::default()).unwrap();
+        let width = pair.params().face_width;
+        let layout = PitLayout::preset(PittingLevel::Severe, &PitShape::default(), width);
+        let table = MeshStiffnessTable::build(&pair, &layout, &TvmsOptions::default()).unwrap();
+        (pair, table)
+    }
+
+    #[test]
+    fn taylor_matches_runge_kutta_on_the_table() {
+        let (pair, table) = severe_table();
+        let breaks = pit_edge_angles(&table);
+        for h in [DEFAULT_MAX_STEP, DEFAULT_MAX_STEP / 4.0] {
+            let a = run(
+                &pair,
+                table.clone(),
+                Integrator::TaylorSeries,
+                &breaks,
+                4e-2,
+                h,
+            );
+            let b = run(
+                &pair,
+                table.clone(),
+                Integrator::RungeKutta,
+                &breaks,
+                4e-2,
+                h,
+            );
+            let e = compare(&a, &b);
+            assert!(e < 1e-8, "{e:e}");
         }
     }
 }

@@ -136,6 +136,40 @@ impl ButterworthLowPass {
         }
     }
 
+    /// Scaled Taylor coefficients (`out[n]` = z⁽ⁿ⁾(0)·hⁿ/n!) of the filter states over a step
+    /// of length `h` from `z`, driven by an input whose scaled coefficients are `input`
+    /// (`out` has one row more than `input`). The sections form a chain, so each section's
+    /// series is the next one's input.
+    #[inline(always)]
+    pub fn taylor_series(
+        &self,
+        z: &[f64; MAX_FILTER_ORDER],
+        input: &[f64],
+        h: f64,
+        out: &mut [[f64; MAX_FILTER_ORDER]],
+    ) {
+        debug_assert_eq!(out.len(), input.len() + 1);
+        out[0] = *z;
+        // Orders outer, sections inner: each section's chain over the orders overlaps the
+        // others'.
+        for n in 0..input.len() {
+            let r = h / (n + 1) as f64;
+            let mut u = input[n];
+            for k in 0..self.section_count {
+                let s = self.sections[k];
+                let (pn, qn) = (out[n][2 * k], out[n][2 * k + 1]);
+                out[n + 1][2 * k] = r * qn;
+                out[n + 1][2 * k + 1] = r * (s.omega_sq * (u - pn) - s.two_zeta_omega * qn);
+                u = pn;
+            }
+        }
+    }
+
+    /// The fastest rate of the filter, rad/s: the modulus of its poles (ω_c).
+    pub fn fastest_rate(&self) -> f64 {
+        self.sections[0].omega_sq.sqrt()
+    }
+
     /// Filter output (the accelerometer signal, m/s²) for states `z`.
     #[inline(always)]
     pub fn output(&self, z: &[f64]) -> f64 {

@@ -51,6 +51,13 @@ pub trait MeshStiffness {
     /// Must stay valid (smoothly extended) a little outside `[start, end)`.
     fn stiffness_on_segment(&self, segment: &ContactSegment, theta1: f64) -> f64;
 
+    /// Whether the stiffness, with its segments, repeats every pinion revolution (2π). The
+    /// dynamics then tabulates it as polynomial cells for its Taylor steps; otherwise it
+    /// integrates with Runge–Kutta throughout.
+    fn repeats_every_revolution(&self) -> bool {
+        false
+    }
+
     /// Mesh stiffness (N/m) at pinion angle `theta1` (rad, any value).
     fn mesh_stiffness(&self, theta1: f64) -> f64 {
         let segment = self.segment_at(theta1);
@@ -80,6 +87,10 @@ impl MeshStiffness for ConstantStiffness {
 
     fn stiffness_on_segment(&self, _segment: &ContactSegment, _theta1: f64) -> f64 {
         self.stiffness
+    }
+
+    fn repeats_every_revolution(&self) -> bool {
+        true
     }
 }
 
@@ -625,6 +636,10 @@ impl MeshStiffness for MeshStiffnessTable {
             pairs_in_contact: self.pairs_on(index),
             index,
         }
+    }
+
+    fn repeats_every_revolution(&self) -> bool {
+        true
     }
 
     #[inline]

@@ -3,7 +3,7 @@
 mod dynamics_common;
 
 use dynamics_common::*;
-use pitted_gear_pair::dynamics::{DynamicsParams, GearDynamics, RungeKutta};
+use pitted_gear_pair::dynamics::{DynamicsParams, GearDynamics, Integrator, RungeKutta};
 use pitted_gear_pair::pitting::PittingLevel;
 use pitted_gear_pair::tvms::MeshStiffnessTable;
 
@@ -70,14 +70,9 @@ fn worst_relative(a: &[f64; 9], b: &[f64; 9], scale: &[f64; 9]) -> f64 {
 
 /// Largest difference over a run sampled at FS, per quantity relative to its largest
 /// magnitude, between models at internal steps `h` and `h/2` and a reference at `h/8`.
-fn errors_over_run(method: RungeKutta, h: f64, t_end: f64) -> (f64, f64) {
-    let with = |max_step| {
-        model(DynamicsParams {
-            method,
-            max_step,
-            ..DynamicsParams::default()
-        })
-    };
+fn errors_over_run(config: DynamicsParams, t_end: f64) -> (f64, f64) {
+    let h = config.max_step;
+    let with = |max_step| model(DynamicsParams { max_step, ..config });
     let (mut reference, mut coarse, mut half) = (with(h / 8.0), with(h), with(h / 2.0));
     let mut scale = [0.0f64; 9];
     let (mut e1, mut e2) = ([0.0f64; 9], [0.0f64; 9]);
@@ -98,16 +93,45 @@ fn errors_over_run(method: RungeKutta, h: f64, t_end: f64) -> (f64, f64) {
 
 #[test]
 fn halving_the_internal_step_cuts_the_error_at_least_tenfold_on_the_pitted_tvms() {
-    for method in [RungeKutta::Classic4, RungeKutta::Butcher6] {
-        let h = DynamicsParams::default().max_step;
+    // At the defaults the Taylor error (1.5e-8) is within a few times of the rounding floor
+    // of the unreduced angles (~3e-9 over this run), where no halving can show an order; so
+    // its order is shown at twice the internal step with Taylor steps as long (h·|λ| = 2.7,
+    // error ~1e-5), and its default error must stay far below the Runge–Kutta methods'.
+    let defaults = DynamicsParams::default();
+    let configs = [
+        DynamicsParams {
+            max_step: 2.0 * defaults.max_step,
+            taylor_h_omega: 2.0 * defaults.taylor_h_omega,
+            ..defaults
+        },
+        DynamicsParams {
+            integrator: Integrator::RungeKutta,
+            method: RungeKutta::Classic4,
+            ..defaults
+        },
+        DynamicsParams {
+            integrator: Integrator::RungeKutta,
+            method: RungeKutta::Butcher6,
+            ..defaults
+        },
+    ];
+    for config in configs {
         // 0.04 s: the pitted tooth (and its pit edges) meshes twice, 44 entries/exits.
-        let (e1, e2) = errors_over_run(method, h, 0.04);
+        let (e1, e2) = errors_over_run(config, 0.04);
+        let (integrator, method, h) = (config.integrator, config.method, config.max_step);
         println!(
-            "{method:?}: error at h = {h:e}: {e1:.2e}, at h/2: {e2:.2e}, ratio {:.1}",
+            "{integrator:?}/{method:?}: error at h = {h:e}: {e1:.2e}, at h/2: {e2:.2e}, \
+             ratio {:.1}",
             e1 / e2
         );
-        assert!(e1 / e2 >= 10.0, "{method:?}: {e1:e} / {e2:e}");
+        assert!(
+            e1 / e2 >= 10.0,
+            "{integrator:?}/{method:?}: {e1:e} / {e2:e}"
+        );
     }
+    let (taylor, _) = errors_over_run(defaults, 0.04);
+    println!("TaylorSeries at the defaults: error {taylor:.2e}");
+    assert!(taylor < 1e-7, "Taylor error {taylor:e}");
 }
 
 #[test]

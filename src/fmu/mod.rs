@@ -54,6 +54,9 @@ impl MeshStiffness for SharedTable {
     fn mesh_stiffness(&self, theta1: f64) -> f64 {
         self.0.mesh_stiffness(theta1)
     }
+    fn repeats_every_revolution(&self) -> bool {
+        self.0.repeats_every_revolution()
+    }
 }
 
 /// Tables built for one parameter set, kept until a fixed parameter changes.

@@ -477,7 +477,7 @@ pub static VARIABLES: [V; 49] = [
     // Numerics and sensor.
     V::real(
         "solver.max_step",
-        "Internal Runge-Kutta step (steps also end exactly at tooth entry/exit)",
+        "Internal step grid: Taylor series steps of order 12, split exactly at tooth entry/exit and pit edges",
         |m| m.dynamics.max_step,
         Some(|m, x| m.dynamics.max_step = x),
     )

@@ -110,6 +110,10 @@ impl MeshStiffness for SyntheticStiffness {
         }
     }
 
+    fn repeats_every_revolution(&self) -> bool {
+        true
+    }
+
     fn stiffness_on_segment(&self, segment: &ContactSegment, theta1: f64) -> f64 {
         let n = (segment.index / 2) as i64;
         let newest = self.tooth_pair(n, theta1);

@@ -1,0 +1,351 @@
+//! The mesh stiffness over one revolution as polynomial cells, for the Taylor steps.
+//!
+//! Each smooth window of the stiffness (between tooth entries/exits and pit edges) is cut into
+//! cells of at most [`MAX_CELL_WIDTH`]; on every cell the stiffness is interpolated at
+//! Chebyshev nodes by a polynomial of degree [`STIFFNESS_DEGREE`] over the cell's *reach*, the
+//! cell widened by its own width on both sides (clipped at pit edges), so a step that starts in
+//! the cell and rotates the pinion by less than the cell width stays where the polynomial
+//! holds. A cell is kept only if the polynomial matches the stiffness to [`FIT_TOLERANCE`] at
+//! twice as many other points of the reach, ends included; otherwise it is halved. Next to a
+//! pit edge the stiffness has a square-root edge that no polynomial follows, so the cells
+//! shrink geometrically towards it and the last one ([`MIN_CELL_WIDTH`]) is marked rough: the
+//! integrator uses Runge–Kutta there.
+//!
+//! The table itself is a cubic spline with knots every 0.25° of pinion angle; the cells
+//! smooth over its knots (C² joins) to within the fit tolerance, far below the spline's own
+//! error against the direct potential-energy computation (6·10⁻⁸).
+
+use super::Window;
+use super::taylor::{LocalStiffness, STIFFNESS_DEGREE};
+use crate::tvms::{ContactSegment, MeshStiffness};
+use std::f64::consts::{PI, TAU};
+
+const D: usize = STIFFNESS_DEGREE;
+/// Widest cell, rad of pinion angle: one 51.2 kHz sample at up to ≈ 65 Hz pinion speed.
+pub(super) const MAX_CELL_WIDTH: f64 = 8e-3;
+/// Narrowest cell, rad; one that still fails the fit is rough.
+pub(super) const MIN_CELL_WIDTH: f64 = 2e-5;
+/// Largest fit error accepted, relative to the stiffness.
+pub(super) const FIT_TOLERANCE: f64 = 1e-9;
+
+#[derive(Clone, Copy, Debug)]
+struct Cell {
+    /// Bounds in the reduced angle [0, 2π) (the last window may reach beyond 2π).
+    lo: f64,
+    hi: f64,
+    /// Where steps from inside the cell may go, same frame.
+    reach_lo: f64,
+    reach_hi: f64,
+    centre: f64,
+    inv_radius: f64,
+    /// In powers of (θ − centre)·inv_radius.
+    coefficients: [f64; D + 1],
+    smooth: bool,
+}
+
+/// The cells of one revolution.
+#[derive(Clone, Debug)]
+pub(super) struct StiffnessCells {
+    /// Largest stiffness at the fit nodes, N/m.
+    pub(super) max_stiffness: f64,
+    cells: Vec<Cell>,
+    /// First cell overlapping each of the uniform buckets over [0, 2π).
+    buckets: Vec<u32>,
+    bucket_scale: f64,
+}
+
+/// The polynomial for a step from θ0, and how far (unreduced rad) the step may rotate.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Local {
+    pub(super) stiffness: LocalStiffness,
+    pub(super) reach_lo: f64,
+    pub(super) reach_hi: f64,
+}
+
+impl StiffnessCells {
+    /// Cells of a stiffness that repeats every revolution, with `kinks` (sorted, in [0, 2π))
+    /// the angles where it is continuous but not smooth.
+    pub(super) fn build<S: MeshStiffness>(stiffness: &S, kinks: &[f64]) -> Self {
+        let mut cells = Vec::new();
+        let mut theta = 0.0;
+        while theta < TAU {
+            let segment = stiffness.segment_at(theta);
+            // Kinks of this revolution and the nearest of the neighbouring ones.
+            let wrapped = kinks.first().map(|k| k + TAU);
+            let kink_after = kinks.iter().copied().find(|&k| k > theta).or(wrapped);
+            let kink_before = kinks
+                .iter()
+                .copied()
+                .rfind(|&k| k <= theta)
+                .or(kinks.last().map(|k| k - TAU));
+            // A kink bounds the reach; a segment end does not (the branch is smooth beyond
+            // it, and steps split there).
+            let end = segment.end.min(kink_after.unwrap_or(f64::INFINITY));
+            let start = theta;
+            let cells_end = end.min(TAU);
+            let reach_lo_bound = match kink_before {
+                Some(k) if k >= segment.start => k,
+                _ => f64::NEG_INFINITY,
+            };
+            let reach_hi_bound = match kink_after {
+                Some(k) if k <= segment.end => k,
+                _ => f64::INFINITY,
+            };
+            let n = ((cells_end - start) / MAX_CELL_WIDTH).ceil().max(1.0) as usize;
+            let width = (cells_end - start) / n as f64;
+            for i in 0..n {
+                let lo = start + i as f64 * width;
+                let hi = if i + 1 == n {
+                    cells_end
+                } else {
+                    start + (i + 1) as f64 * width
+                };
+                fit(
+                    stiffness,
+                    &segment,
+                    (lo, hi),
+                    (reach_lo_bound, reach_hi_bound),
+                    &mut cells,
+                );
+            }
+            theta = cells_end;
+        }
+        let count = cells.len().max(1) * 2;
+        let bucket_scale = count as f64 / TAU;
+        let mut buckets = Vec::with_capacity(count);
+        let mut i = 0;
+        for b in 0..count {
+            let left = b as f64 / bucket_scale;
+            while i + 1 < cells.len() && left >= cells[i].hi {
+                i += 1;
+            }
+            buckets.push(i as u32);
+        }
+        let max_stiffness = cells
+            .iter()
+            .map(|c| c.coefficients.iter().map(|a| a.abs()).sum::<f64>())
+            .fold(0.0, f64::max);
+        Self {
+            max_stiffness,
+            cells,
+            buckets,
+            bucket_scale,
+        }
+    }
+
+    /// The local polynomial for a step from `theta` inside `window`, or `None` on a rough
+    /// cell.
+    #[inline]
+    pub(super) fn local(&self, theta: f64, window: &Window) -> Option<Local> {
+        let mut rev = (theta / TAU).floor();
+        let mut r = theta - rev * TAU;
+        if r >= TAU {
+            r -= TAU;
+            rev += 1.0;
+        }
+        let b = ((r * self.bucket_scale) as usize).min(self.buckets.len() - 1);
+        let mut i = self.buckets[b] as usize;
+        let last = self.cells.len() - 1;
+        while i < last && r >= self.cells[i].hi {
+            i += 1;
+        }
+        // The reduction can put θ a few ulp into the neighbour across a window boundary: the
+        // cell must lie in the window of the step (cells are far wider than the slack).
+        let offset = rev * TAU;
+        let slack = 1e-9;
+        let mut cell = &self.cells[i];
+        if offset + cell.hi <= window.start + slack {
+            (cell, rev) = if i < last {
+                (&self.cells[i + 1], rev)
+            } else {
+                (&self.cells[0], rev + 1.0)
+            };
+        } else if offset + cell.lo >= window.end - slack {
+            (cell, rev) = if i > 0 {
+                (&self.cells[i - 1], rev)
+            } else {
+                (&self.cells[last], rev - 1.0)
+            };
+        }
+        if !cell.smooth {
+            return None;
+        }
+        let offset = rev * TAU;
+        // Taylor shift of the cell polynomial to θ: coefficients in (θ' − θ)·inv_radius.
+        let xi0 = (theta - (offset + cell.centre)) * cell.inv_radius;
+        let mut a = cell.coefficients;
+        for i in 0..D {
+            for j in (i..D).rev() {
+                a[j] += xi0 * a[j + 1];
+            }
+        }
+        Some(Local {
+            stiffness: LocalStiffness {
+                coefficients: a,
+                inv_radius: cell.inv_radius,
+            },
+            reach_lo: offset + cell.reach_lo,
+            reach_hi: offset + cell.reach_hi,
+        })
+    }
+}
+
+/// Fits the cell [lo, hi) of `segment`, halving it while the fit fails.
+fn fit<S: MeshStiffness>(
+    stiffness: &S,
+    segment: &ContactSegment,
+    (lo, hi): (f64, f64),
+    (bound_lo, bound_hi): (f64, f64),
+    cells: &mut Vec<Cell>,
+) {
+    let width = hi - lo;
+    let reach_lo = (lo - width).max(bound_lo);
+    let reach_hi = (hi + width).min(bound_hi);
+    let centre = 0.5 * (reach_lo + reach_hi);
+    let radius = 0.5 * (reach_hi - reach_lo);
+    let k = |x: f64| stiffness.stiffness_on_segment(segment, centre + radius * x);
+    let coefficients = chebyshev_interpolant(k);
+    let value = |x: f64| coefficients.iter().rev().fold(0.0, |acc, c| acc * x + c);
+    // Check between and beyond the nodes: the extrema of T_(2D+2) include both ends.
+    let checks = 2 * (D + 1);
+    let smooth = (0..=checks).all(|j| {
+        let x = (PI * j as f64 / checks as f64).cos();
+        let exact = k(x);
+        exact.is_finite() && (value(x) - exact).abs() <= FIT_TOLERANCE * exact.abs()
+    });
+    if smooth || width < 2.0 * MIN_CELL_WIDTH {
+        cells.push(Cell {
+            lo,
+            hi,
+            reach_lo,
+            reach_hi,
+            centre,
+            inv_radius: 1.0 / radius,
+            coefficients,
+            smooth,
+        });
+    } else {
+        let mid = 0.5 * (lo + hi);
+        fit(stiffness, segment, (lo, mid), (bound_lo, bound_hi), cells);
+        fit(stiffness, segment, (mid, hi), (bound_lo, bound_hi), cells);
+    }
+}
+
+/// Monomial coefficients on [−1, 1] of the polynomial of degree D through `f` at the D + 1
+/// Chebyshev points.
+fn chebyshev_interpolant(f: impl Fn(f64) -> f64) -> [f64; D + 1] {
+    const N: usize = D + 1;
+    let nodes: [f64; N] = std::array::from_fn(|j| (PI * (j as f64 + 0.5) / N as f64).cos());
+    let values: [f64; N] = std::array::from_fn(|j| f(nodes[j]));
+    // Chebyshev coefficients by the discrete cosine transform, then Σ c_k T_k in monomials.
+    let mut result = [0.0; N];
+    let (mut t_prev, mut t_cur) = ([0.0; N], [0.0; N]);
+    t_prev[0] = 1.0; // T_0
+    t_cur[1] = 1.0; // T_1
+    for k in 0..N {
+        let scale = if k == 0 { 1.0 } else { 2.0 } / N as f64;
+        let c = scale
+            * (0..N)
+                .map(|j| values[j] * (PI * k as f64 * (j as f64 + 0.5) / N as f64).cos())
+                .sum::<f64>();
+        let t_k = match k {
+            0 => t_prev,
+            1 => t_cur,
+            _ => {
+                // T_k = 2ξ·T_(k−1) − T_(k−2)
+                let mut t = [0.0; N];
+                for i in 0..N {
+                    t[i] = -t_prev[i] + if i > 0 { 2.0 * t_cur[i - 1] } else { 0.0 };
+                }
+                (t_prev, t_cur) = (t_cur, t);
+                t
+            }
+        };
+        for i in 0..N {
+            result[i] += c * t_k[i];
+        }
+    }
+    result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The severe table's cells tile the revolution inside their windows, the local
+    /// polynomials reproduce the table within the fit tolerance everywhere a step may reach,
+    /// and only the narrowest cells whose reach runs into a pit edge are rough.
+    #[test]
+    fn cells_reproduce_the_table_and_are_rough_only_at_pit_edges() {
+        let (_, table) = crate::dynamics::taylor_tests::severe_table();
+        let kinks = crate::dynamics::pit_edge_angles(&table);
+        assert!(!kinks.is_empty());
+        let cells = StiffnessCells::build(&table, &kinks);
+        let first = &cells.cells[0];
+        assert_eq!(first.lo, 0.0);
+        for pair_of in cells.cells.windows(2) {
+            assert_eq!(pair_of[0].hi, pair_of[1].lo);
+        }
+        assert_eq!(cells.cells.last().unwrap().hi, TAU);
+        let mut rough = 0;
+        let mut worst = 0.0f64;
+        for c in &cells.cells {
+            assert!(c.reach_lo <= c.lo && c.reach_hi >= c.hi);
+            if !c.smooth {
+                rough += 1;
+                // Next to an edge (the √-type singularity no polynomial follows), and narrow.
+                let gap = kinks
+                    .iter()
+                    .map(|&k| (k - c.lo).abs().min((k - c.hi).abs()))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    gap < 1e-3,
+                    "rough cell [{}, {}) away from the edges",
+                    c.lo,
+                    c.hi
+                );
+                assert!(c.hi - c.lo < 4.0 * MIN_CELL_WIDTH);
+                continue;
+            }
+            let segment = table.segment_at(0.5 * (c.lo + c.hi));
+            let window = Window {
+                start: c.reach_lo.max(segment.start),
+                end: c.reach_hi.min(segment.end).max(c.hi),
+            };
+            let window = Window {
+                start: window.start.min(c.lo),
+                end: window.end,
+            };
+            // From the cell's start, across its reach.
+            let local = cells.local(c.lo, &window).expect("a smooth cell");
+            for j in 0..=16 {
+                let theta = c.lo + (local.reach_hi - c.lo) * j as f64 / 16.0;
+                let xi = (theta - c.lo) * local.stiffness.inv_radius;
+                let p = local
+                    .stiffness
+                    .coefficients
+                    .iter()
+                    .rev()
+                    .fold(0.0, |acc, a| acc * xi + a);
+                let exact = table.stiffness_on_segment(&segment, theta);
+                worst = worst.max((p - exact).abs() / exact);
+            }
+        }
+        println!(
+            "{} cells, {rough} rough, worst relative error {worst:.1e}",
+            cells.cells.len()
+        );
+        assert!(worst < 2.0 * FIT_TOLERANCE, "{worst:e}");
+        assert!(rough <= 12 * kinks.len(), "{rough} rough cells");
+    }
+
+    #[test]
+    fn the_interpolant_is_exact_for_polynomials_of_its_degree() {
+        let p = |x: f64| 3.0 - 2.0 * x + 0.5 * x.powi(3) - 0.25 * x.powi(7);
+        let c = chebyshev_interpolant(p);
+        let expect = [3.0, -2.0, 0.0, 0.5, 0.0, 0.0, 0.0, -0.25];
+        for (a, b) in c.iter().zip(expect) {
+            assert!((a - b).abs() < 1e-12, "{c:?}");
+        }
+    }
+}
