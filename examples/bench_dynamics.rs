@@ -1,5 +1,6 @@
 //! Benchmark of the dynamics: 10 s of the paper scenario (severe pitting, 30 Hz, 20 N·m)
-//! sampled at 51.2 kHz, for several internal steps and both Runge–Kutta methods.
+//! sampled at 51.2 kHz: the Taylor integrator (the default) at one and two samples per internal
+//! step, and the Runge–Kutta integrator (Butcher6, RK4) at several substep counts.
 //!
 //! `cargo run --release --example bench_dynamics [-- --runs N] [--only I]` prints, per configuration,
 //! the median wall time of N runs (default 5), the internal step count, ns per internal step,

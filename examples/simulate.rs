@@ -16,7 +16,9 @@
 
 use anyhow::{Context, Result, anyhow, bail};
 use clap::Parser;
-use pitted_gear_pair::dynamics::{DynamicsParams, GearDynamics, RungeKutta, STEEL_DENSITY};
+use pitted_gear_pair::dynamics::{
+    DynamicsParams, GearDynamics, Integrator, RungeKutta, STEEL_DENSITY,
+};
 use pitted_gear_pair::geometry::{GearPair, GearPairParams};
 use pitted_gear_pair::pitting::{PitLayout, PitShape, PittingLevel};
 use pitted_gear_pair::sensor::ButterworthLowPass;
@@ -52,9 +54,12 @@ struct Args {
     /// Internal step, s (default: the library's).
     #[arg(long)]
     max_step: Option<f64>,
-    /// Use classic RK4 instead of Butcher's sixth-order method.
-    #[arg(long)]
+    /// Integrate with Runge–Kutta substeps (classic RK4) instead of the Taylor series.
+    #[arg(long, conflicts_with = "butcher6")]
     rk4: bool,
+    /// Integrate with Runge–Kutta substeps (Butcher's sixth order) instead of the Taylor series.
+    #[arg(long)]
+    butcher6: bool,
     /// Write the accelerometer spectrum to this PNG.
     #[arg(long)]
     spectrum: Option<PathBuf>,
@@ -83,8 +88,13 @@ fn params(pair: &GearPair, args: &Args) -> DynamicsParams {
     if let Some(h) = args.max_step {
         p.max_step = h;
     }
-    if args.rk4 {
-        p.method = RungeKutta::Classic4;
+    if args.rk4 || args.butcher6 {
+        p.integrator = Integrator::RungeKutta;
+        p.method = if args.rk4 {
+            RungeKutta::Classic4
+        } else {
+            RungeKutta::Butcher6
+        };
     }
     p
 }

@@ -127,7 +127,8 @@ pub const DEFAULT_TAYLOR_H_OMEGA: f64 = 1.35;
 pub const MAX_RK_SUBSTEPS: u32 = 1024;
 
 /// Most integrator steps (substeps, breakpoint trials and secant iterates) one
-/// [`GearDynamics::advance`] may take, ≈ 42 s of simulated time at [`DEFAULT_MAX_STEP`]. Without
+/// [`GearDynamics::advance`] may take, ≈ 160 s of simulated time with Taylor steps of
+/// [`DEFAULT_MAX_STEP`] (≈ 40 s with the default Runge–Kutta substeps). Without
 /// it a host passing `h = 1e10 s`, `max_step = 1e-300 s` or a torque of 1e12 N·m (the pinion
 /// then crosses ~10⁸ breakpoints per step) would hang in a single call.
 pub const MAX_STEPS_PER_ADVANCE: u64 = 1 << 23;
@@ -270,7 +271,7 @@ pub enum RungeKutta {
     /// Classic fourth-order method, 4 stages.
     Classic4,
     /// Butcher's sixth-order method, 7 stages (the default): ~2× the cost of an RK4 step and
-    /// ~100× more accurate at the default 5 µs.
+    /// ~100× more accurate at the default 4.9 µs Runge–Kutta step.
     #[default]
     Butcher6,
 }
