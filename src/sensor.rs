@@ -150,19 +150,30 @@ impl ButterworthLowPass {
     ) {
         debug_assert_eq!(out.len(), input.len() + 1);
         out[0] = *z;
-        // Orders outer, sections inner: each section's chain over the orders overlaps the
-        // others'.
         for n in 0..input.len() {
-            let r = h / (n + 1) as f64;
-            let mut u = input[n];
-            for k in 0..self.section_count {
-                let s = self.sections[k];
-                let (pn, qn) = (out[n][2 * k], out[n][2 * k + 1]);
-                out[n + 1][2 * k] = r * qn;
-                out[n + 1][2 * k + 1] = r * (s.omega_sq * (u - pn) - s.two_zeta_omega * qn);
-                u = pn;
-            }
+            out[n + 1] = self.taylor_next(&out[n], input[n], h / (n + 1) as f64);
         }
+    }
+
+    /// One order of [`taylor_series`](Self::taylor_series): the coefficients n + 1 from the
+    /// states' coefficients n (`row`), the input's coefficient n and r = h/(n + 1).
+    #[inline(always)]
+    pub fn taylor_next(
+        &self,
+        row: &[f64; MAX_FILTER_ORDER],
+        input: f64,
+        r: f64,
+    ) -> [f64; MAX_FILTER_ORDER] {
+        let mut next = [0.0; MAX_FILTER_ORDER];
+        let mut u = input;
+        for k in 0..self.section_count {
+            let s = self.sections[k];
+            let (p, q) = (row[2 * k], row[2 * k + 1]);
+            next[2 * k] = r * q;
+            next[2 * k + 1] = r * (s.omega_sq * (u - p) - s.two_zeta_omega * q);
+            u = p;
+        }
+        next
     }
 
     /// The fastest rate of the filter, rad/s: the modulus of its poles (ω_c).

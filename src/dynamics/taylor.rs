@@ -66,9 +66,7 @@ impl Series {
         h: f64,
         k: &LocalStiffness,
     ) {
-        let mut accel = [0.0; ORDER];
-        self.delta_lower_bound = mech_series(c, (t1, t2), x, h, k, &mut self.mech, &mut accel);
-        filter.taylor_series(z, &accel, h, &mut self.filter);
+        self.delta_lower_bound = series(c, (t1, t2), filter, (x, z), h, k, self);
     }
 
     /// Mechanical and filter state at the end of the step.
@@ -139,23 +137,28 @@ fn convolution(a: &[f64], b: &[f64]) -> f64 {
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest
 }
 
-/// The mechanical series into `out` and ÿ1's coefficients (the filter input) into `accel`;
-/// returns a lower bound of δ over the step.
+/// The series of the mechanics and the filter into `out`; returns a lower bound of δ over
+/// the step.
 ///
 /// k(θ1(t)) is composed in two parts. θ1's rotation over the step is, to 10⁻⁷ of it, the
 /// quadratic q(s) = ξ1·s + ξ2·s² of its start speed and acceleration (ξ = angle·inv_radius);
 /// k(q(s)) is a polynomial in s, composed once by Horner's rule. The rest ε = ξ − q (the
 /// vibration's share of θ1, from order 3 on) enters through k'(q) ≈ a1 + 2·a2·q; the terms
 /// dropped, 3·a3·q²·ε and a2·ε², are below 10⁻¹¹ of k on the default pair.
+///
+/// The mesh force needs δ and δ̇, which have a recurrence of their own (δ̈ is a combination
+/// of F and the bearing terms): carrying them keeps the chain from one order's force to the
+/// next at three operations, and the states' coefficients and the filter's, which nothing
+/// on that chain waits for, are computed alongside.
 #[inline(always)]
-fn mech_series(
+fn series(
     c: &Coefficients,
     (t1, t2): (f64, f64),
-    x: &Mech,
+    filter: &ButterworthLowPass,
+    (x, z): (&Mech, &FilterState),
     h: f64,
     k: &LocalStiffness,
-    out: &mut [Mech; ORDER + 1],
-    accel: &mut [f64; ORDER],
+    out: &mut Series,
 ) -> f64 {
     const D: usize = STIFFNESS_DEGREE;
     let a = &k.coefficients;
@@ -176,11 +179,18 @@ fn mech_series(
         }
         kappa[0] = a[m];
     }
+    // δ̈ = g − M·F − (c1·ẏ1 + k1·y1)/m1 + (c2·ẏ2 + k2·y2)/m2.
+    let inertance = c.rb1 * c.rb1 * c.inv_i1 + c.rb2 * c.rb2 * c.inv_i2 + c.inv_m1 + c.inv_m2;
+    let drive = c.rb1 * t1 * c.inv_i1 - c.rb2 * t2 * c.inv_i2;
     let mut epsilon = [0.0; ORDER];
-    let mut delta = [0.0; ORDER];
-    out[0] = *x;
+    let mut delta = [0.0; ORDER + 1];
+    let mut delta_dot = [0.0; ORDER + 1];
+    delta[0] = delta_at(x);
+    delta_dot[0] = delta_dot_at(x);
+    out.mech[0] = *x;
+    out.filter[0] = *z;
     for n in 0..ORDER {
-        let xn = out[n];
+        let xn = out.mech[n];
         if n >= 3 {
             let e = xn[THETA1] * k.inv_radius;
             epsilon[n] = e;
@@ -194,13 +204,19 @@ fn mech_series(
             }
             kappa[n] += correction;
         }
-        delta[n] = delta_at(&xn);
-        let force = c.mesh_damping * delta_dot_at(&xn) + convolution(&kappa[..=n], &delta[..=n]);
-        let (tq1, tq2) = if n == 0 { (t1, t2) } else { (0.0, 0.0) };
+        let force = c.mesh_damping * delta_dot[n] + convolution(&kappa[..=n], &delta[..=n]);
+        let (tq1, tq2, g) = if n == 0 {
+            (t1, t2, drive)
+        } else {
+            (0.0, 0.0, 0.0)
+        };
         let r = h / (n + 1) as f64;
+        let bearings =
+            (c.c2 * xn[V2] + c.k2 * xn[Y2]) * c.inv_m2 - (c.c1 * xn[V1] + c.k1 * xn[Y1]) * c.inv_m1;
+        delta[n + 1] = r * delta_dot[n];
+        delta_dot[n + 1] = r * (g + bearings - inertance * force);
         let a1 = (-force - c.c1 * xn[V1] - c.k1 * xn[Y1]) * c.inv_m1;
-        accel[n] = a1;
-        let next = &mut out[n + 1];
+        let next = &mut out.mech[n + 1];
         next[THETA1] = r * xn[OMEGA1];
         next[OMEGA1] = r * (tq1 - c.rb1 * force) * c.inv_i1;
         next[THETA2] = r * xn[OMEGA2];
@@ -209,7 +225,8 @@ fn mech_series(
         next[V1] = r * a1;
         next[Y2] = r * xn[V2];
         next[V2] = r * (force - c.c2 * xn[V2] - c.k2 * xn[Y2]) * c.inv_m2;
+        out.filter[n + 1] = filter.taylor_next(&out.filter[n], a1, r);
     }
-    let bound: f64 = delta[1..].iter().map(|d| d.abs()).sum::<f64>() + delta_at(&out[ORDER]).abs();
+    let bound: f64 = delta[1..].iter().map(|d| d.abs()).sum();
     delta[0] - bound
 }
