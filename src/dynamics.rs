@@ -612,7 +612,8 @@ pub struct IntegratorStats {
     pub taylor_steps: u64,
     /// Breakpoint crossings located.
     pub events: u64,
-    /// RK4 steps spent locating them (trial steps and secant iterates).
+    /// Runge–Kutta steps spent locating them (trial steps and secant iterates; a Taylor
+    /// step locates its crossing on its own series).
     pub event_iterations: u64,
 }
 
@@ -632,7 +633,8 @@ struct Coefficients {
     mesh_damping: f64,
 }
 
-/// The 4-DOF gear pair with its accelerometer, advanced by split RK4.
+/// The 4-DOF gear pair with its accelerometer, advanced by Taylor-series or Runge–Kutta steps
+/// split at every tooth entry/exit and pit edge.
 #[derive(Clone, Debug)]
 pub struct GearDynamics<S: MeshStiffness> {
     stiffness: S,
@@ -1398,10 +1400,10 @@ impl<S: MeshStiffness> GearDynamics<S> {
         }
     }
 
-    /// Integrates `x` over `len` (≤ max_step) on `segment`, or only up to the window's end
-    /// if θ1 would leave the window. `switches` counts zero-length window switches in a row:
-    /// only a θ1 that dithers on a breakpoint (ω1 ≈ 0 there) produces them, and after a few
-    /// the step is taken as is rather than looping.
+    /// One Runge–Kutta step: integrates `x` over `len` on `segment`, or only up to the
+    /// window's end if θ1 would leave the window. `switches` counts zero-length window
+    /// switches in a row: only a θ1 that dithers on a breakpoint (ω1 ≈ 0 there) produces
+    /// them, and after a few the step is taken as is rather than looping.
     fn substep(
         &self,
         method: RungeKutta,
