@@ -679,6 +679,22 @@ struct Window {
     end: f64,
 }
 
+impl Window {
+    fn contains(&self, theta: f64) -> bool {
+        theta >= self.start && theta < self.end
+    }
+}
+
+/// θ1 at the end of a Taylor step if the step is valid throughout: the teeth stay in contact
+/// and θ1 stays where the stiffness polynomial holds.
+fn series_fits(series: &Series, local: &cells::Local) -> Option<f64> {
+    let (theta_end, _) = series.theta1_at(1.0);
+    let fits = series.delta_lower_bound > 0.0
+        && theta_end >= local.reach_lo
+        && theta_end <= local.reach_hi;
+    fits.then_some(theta_end)
+}
+
 /// A Taylor step of a whole internal step from the grid point `steps` (boxed and filled in
 /// place: the series is 2 kB).
 #[derive(Clone, Debug)]
@@ -775,6 +791,20 @@ impl<S: MeshStiffness> GearDynamics<S> {
         healthy_mean_stiffness: f64,
         params: DynamicsParams,
     ) -> Result<Self, DynamicsError> {
+        Self::new_with_smoothness_breaks(geometry, stiffness, healthy_mean_stiffness, params, &[])
+    }
+
+    /// [`new`](Self::new) with the steps also split where θ1 crosses any of `angles` (see
+    /// [`with_smoothness_breaks`](Self::with_smoothness_breaks)), the stiffness cells built
+    /// once for them.
+    pub fn new_with_smoothness_breaks(
+        geometry: impl Into<MeshGeometry>,
+        stiffness: S,
+        healthy_mean_stiffness: f64,
+        params: DynamicsParams,
+        angles: &[f64],
+    ) -> Result<Self, DynamicsError> {
+        let kinks = reduced_breaks(angles)?;
         let geometry = geometry.into();
         geometry.validate()?;
         params.validate()?;
@@ -816,7 +846,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
             coef,
             pinion_torque: 0.0,
             gear_torque: 0.0,
-            kinks: Vec::new(),
+            kinks,
             grid: Grid {
                 anchor_time: 0.0,
                 steps: 0,
@@ -924,14 +954,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
     /// crossing a pit edge ([`pit_edge_angles`]). Between splits the error of the method keeps
     /// its order; across a √-type edge it would not.
     pub fn with_smoothness_breaks(mut self, angles: &[f64]) -> Result<Self, DynamicsError> {
-        let mut kinks = Vec::with_capacity(angles.len());
-        for &a in angles {
-            finite("smoothness break angle", a)?;
-            kinks.push(a.rem_euclid(TAU));
-        }
-        kinks.sort_by(f64::total_cmp);
-        kinks.dedup();
-        self.kinks = kinks;
+        self.kinks = reduced_breaks(angles)?;
         self.build_cells();
         let state = self.state();
         self.set_state(&state);
@@ -1172,7 +1195,9 @@ impl<S: MeshStiffness> GearDynamics<S> {
             };
             let evaluated = reuse && {
                 let slot = self.pending.borrow();
-                let inside = self.series_stays_in_window(&slot.series, &grid.window, fraction);
+                // The pending step ends inside the window; θ1 is monotonic over a step unless
+                // ω1 ≈ 0, so the fraction's θ1 inside too suffices.
+                let inside = grid.window.contains(slot.series.theta1_at(fraction).0);
                 if inside {
                     let (xm, xf) = split_mut(&mut cursor.x);
                     slot.series.at(fraction, xm, xf);
@@ -1210,22 +1235,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
             return false;
         }
         self.series_into(series, &grid.x, grid.step, &local.stiffness);
-        let (theta_end, _) = series.theta1_at(1.0);
-        let window = &grid.window;
-        series.delta_lower_bound > 0.0
-            && theta_end >= local.reach_lo
-            && theta_end <= local.reach_hi
-            && theta_end < window.end
-            && theta_end >= window.start
-    }
-
-    /// Whether θ1 stays inside `window` up to `fraction` of the series' step.
-    fn series_stays_in_window(&self, series: &Series, window: &Window, fraction: f64) -> bool {
-        let (theta, _) = series.theta1_at(fraction);
-        let (theta_end, _) = series.theta1_at(1.0);
-        let inside = |t: f64| t < window.end && t >= window.start;
-        // θ1 is monotonic over a step unless ω1 ≈ 0, and both ends inside then suffice.
-        inside(theta) && inside(theta_end)
+        series_fits(series, &local).is_some_and(|theta_end| grid.window.contains(theta_end))
     }
 
     #[inline(always)]
@@ -1337,16 +1347,12 @@ impl<S: MeshStiffness> GearDynamics<S> {
         let mut series = Series::zeroed();
         self.series_into(&mut series, &cursor.x, h, &local.stiffness);
         let theta0 = cursor.x[THETA1];
-        let (theta_end, _) = series.theta1_at(1.0);
-        if !(series.delta_lower_bound > 0.0
-            && theta_end >= local.reach_lo
-            && theta_end <= local.reach_hi)
-        {
+        let Some(theta_end) = series_fits(&series, &local) else {
             return Taylor::NotHere;
-        }
+        };
         let window = cursor.window;
         let (xm, xf) = split_mut(&mut cursor.x);
-        if theta_end < window.end && theta_end >= window.start {
+        if window.contains(theta_end) {
             series.end(xm, xf);
             stats.substeps += 1;
             stats.taylor_steps += 1;
@@ -1416,7 +1422,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         let mut trial = [0.0; STATE_LEN];
         self.step(method, x, len, segment, &mut trial);
         let theta = trial[THETA1];
-        let inside = theta < window.end && theta >= window.start;
+        let inside = window.contains(theta);
         // NaN lands here too: it is accepted and reported by the caller's finiteness check.
         if inside || !theta.is_finite() || *switches >= 4 {
             *x = trial;
@@ -1786,6 +1792,18 @@ fn butcher6_step<const N: usize>(
     }
 }
 
+/// Smoothness break angles reduced to [0, 2π), sorted, without repeats.
+fn reduced_breaks(angles: &[f64]) -> Result<Vec<f64>, DynamicsError> {
+    let mut kinks = Vec::with_capacity(angles.len());
+    for &a in angles {
+        finite("smoothness break angle", a)?;
+        kinks.push(a.rem_euclid(TAU));
+    }
+    kinks.sort_by(f64::total_cmp);
+    kinks.dedup();
+    Ok(kinks)
+}
+
 /// Largest modulus of the eigenvalues of the linearised mechanics at mesh stiffness `k`
 /// (N/m), rad/s: the rate that limits a Taylor step (infinite if it cannot be computed).
 fn fastest_rate(c: &Coefficients, k: f64) -> f64 {
@@ -1855,7 +1873,7 @@ impl GearDynamics<MeshStiffnessTable> {
         params: DynamicsParams,
     ) -> Result<Self, DynamicsError> {
         let breaks = pit_edge_angles(&table);
-        Self::new(pair, table, healthy_mean_stiffness, params)?.with_smoothness_breaks(&breaks)
+        Self::new_with_smoothness_breaks(pair, table, healthy_mean_stiffness, params, &breaks)
     }
 }
 

@@ -136,27 +136,10 @@ impl ButterworthLowPass {
         }
     }
 
-    /// Scaled Taylor coefficients (`out[n]` = z⁽ⁿ⁾(0)·hⁿ/n!) of the filter states over a step
-    /// of length `h` from `z`, driven by an input whose scaled coefficients are `input`
-    /// (`out` has one row more than `input`). The sections form a chain, so each section's
-    /// series is the next one's input.
-    #[inline(always)]
-    pub fn taylor_series(
-        &self,
-        z: &[f64; MAX_FILTER_ORDER],
-        input: &[f64],
-        h: f64,
-        out: &mut [[f64; MAX_FILTER_ORDER]],
-    ) {
-        debug_assert_eq!(out.len(), input.len() + 1);
-        out[0] = *z;
-        for n in 0..input.len() {
-            out[n + 1] = self.taylor_next(&out[n], input[n], h / (n + 1) as f64);
-        }
-    }
-
-    /// One order of [`taylor_series`](Self::taylor_series): the coefficients n + 1 from the
-    /// states' coefficients n (`row`), the input's coefficient n and r = h/(n + 1).
+    /// One order of the filter's Taylor series over a step of length h, in coefficients scaled
+    /// by the step (`x⁽ⁿ⁾(0)·hⁿ/n!`): the states' coefficients n + 1 from their coefficients n
+    /// (`row`), the input's coefficient n and r = h/(n + 1). The sections form a chain, so
+    /// each section's input is the previous section's output at the same order.
     #[inline(always)]
     pub fn taylor_next(
         &self,
@@ -256,6 +239,19 @@ mod tests {
         f.derivative(&z, 3.5, &mut dz);
         assert!(dz[..f.state_count()].iter().all(|&d| d == 0.0));
         assert_eq!(f.output(&z), 3.5);
+    }
+
+    #[test]
+    fn taylor_series_at_rest_under_a_constant_input_is_constant() {
+        let f = ButterworthLowPass::new(SensorParams::default()).unwrap();
+        let z = f.rest_state(2.5);
+        let next = f.taylor_next(&z, 2.5, 1e-5);
+        assert!(next.iter().all(|&c| c == 0.0), "{next:?}");
+        // A unit step of the input moves only the first section's rate, by ω_c²·r.
+        let kick = f.taylor_next(&z, 3.5, 1e-5);
+        let w2 = f.fastest_rate().powi(2);
+        assert!((kick[1] - w2 * 1e-5).abs() < 1e-12 * w2 * 1e-5);
+        assert!(kick.iter().enumerate().all(|(i, &c)| i == 1 || c == 0.0));
     }
 
     #[test]

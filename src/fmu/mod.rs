@@ -348,13 +348,13 @@ impl GearFmu {
             gear_teeth: t.pair.params().gear_teeth,
         };
         // Steps also split where the contact crosses a pit edge (√-type kinks of k).
-        GearDynamics::new(
+        GearDynamics::new_with_smoothness_breaks(
             geometry,
             t.table.clone(),
             t.healthy_mean_stiffness,
             self.effective_dynamics(),
+            &pit_edge_angles(&t.table.0),
         )
-        .and_then(|d| d.with_smoothness_breaks(&pit_edge_angles(&t.table.0)))
         .map_err(dynamics_error)
     }
 
