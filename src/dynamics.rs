@@ -62,6 +62,7 @@
 //! ≈ 4·10⁻¹² m, 2·10⁻⁶ of the static δ.
 
 mod cells;
+mod pair;
 mod taylor;
 
 use crate::geometry::GearPair;
@@ -454,6 +455,9 @@ fn finite(name: &'static str, value: f64) -> Result<(), DynamicsError> {
 pub struct DynamicsState {
     /// Model time, s.
     pub time: f64,
+    /// Rounding residual of `time`, s: `time + time_residual` is the exact sum of the
+    /// communication steps since the start (see [`GearDynamics::advance`]).
+    pub time_residual: f64,
     /// Pinion angle θ1 (rad, unreduced), speed ω1 (rad/s).
     pub pinion_phi: f64,
     /// Pinion speed ω1, rad/s.
@@ -489,15 +493,17 @@ pub struct DynamicsState {
 }
 
 const GRID_OFFSET: usize = 1 + MECH + MAX_FILTER_ORDER + 2;
+/// Position of the time residual, after the grid state.
+const RESIDUAL_OFFSET: usize = GRID_OFFSET + GRID_HEADER + STATE_LEN;
 /// Grid fields before the grid state: anchor time, steps, step length.
 const GRID_HEADER: usize = 3;
 
 impl DynamicsState {
     /// Length of the [`to_array`](Self::to_array) form.
-    pub const LEN: usize = GRID_OFFSET + GRID_HEADER + STATE_LEN;
+    pub const LEN: usize = RESIDUAL_OFFSET + 1;
 
     /// Flat form: time, the 8 mechanical states, the filter states, T1, T2, grid anchor time,
-    /// grid steps, grid step, grid state.
+    /// grid steps, grid step, grid state, time residual.
     pub fn to_array(&self) -> [f64; Self::LEN] {
         let mut a = [0.0; Self::LEN];
         a[0] = self.time;
@@ -508,7 +514,8 @@ impl DynamicsState {
         a[GRID_OFFSET] = self.grid_anchor_time;
         a[GRID_OFFSET + 1] = self.grid_steps;
         a[GRID_OFFSET + 2] = self.grid_step;
-        a[GRID_OFFSET + GRID_HEADER..].copy_from_slice(&self.grid_state);
+        a[GRID_OFFSET + GRID_HEADER..RESIDUAL_OFFSET].copy_from_slice(&self.grid_state);
+        a[RESIDUAL_OFFSET] = self.time_residual;
         a
     }
 
@@ -517,9 +524,10 @@ impl DynamicsState {
         let mut filter = [0.0; MAX_FILTER_ORDER];
         filter.copy_from_slice(&a[1 + MECH..1 + MECH + MAX_FILTER_ORDER]);
         let mut grid_state = [0.0; STATE_LEN];
-        grid_state.copy_from_slice(&a[GRID_OFFSET + GRID_HEADER..]);
+        grid_state.copy_from_slice(&a[GRID_OFFSET + GRID_HEADER..RESIDUAL_OFFSET]);
         Self {
             time: a[0],
+            time_residual: a[RESIDUAL_OFFSET],
             pinion_phi: a[1 + THETA1],
             pinion_w: a[1 + OMEGA1],
             gear_phi: a[1 + THETA2],
@@ -597,6 +605,28 @@ enum Integration {
     OverBudget,
 }
 
+/// `time + residual + h` as a rounded sum and its new residual: the communication time is
+/// kept by compensated (two-sum) summation, so n steps of h sum to n·h rounded once, not to
+/// n roundings. A master that steps by a multiple of the internal step then lands on grid
+/// points (to an ulp) however long it runs, where plain summation would drift by thousands
+/// of ulp and leave a partial step at every communication point.
+fn compensated_sum(time: f64, residual: f64, h: f64) -> (f64, f64) {
+    let sum = time + h;
+    let h_part = sum - time;
+    let error = (time - (sum - h_part)) + (h - h_part);
+    let low = residual + error;
+    let rounded = sum + low;
+    (rounded, low - (rounded - sum))
+}
+
+/// How far (s) a communication point may lie from a grid point and still be taken as that
+/// grid point: a few ulp of the time, the rounding of the time label itself. The state moves
+/// by ẋ·(that), about 10⁻¹⁰ of the fastest mode's amplitude at 10 s, far below the method's
+/// error.
+fn grid_snap(target: f64) -> f64 {
+    4.0 * f64::EPSILON * target.abs()
+}
+
 /// Whether the work since `before` (plus `trials` substeps) exceeds the per-advance budget.
 fn over_budget(stats: &IntegratorStats, before: &IntegratorStats, trials: u64) -> bool {
     trials + (stats.event_iterations - before.event_iterations) > MAX_STEPS_PER_ADVANCE
@@ -649,6 +679,8 @@ pub struct GearDynamics<S: MeshStiffness> {
     /// eigenvalue.
     taylor_max_step: f64,
     coef: Coefficients,
+    /// The same, as the Taylor recurrence uses them.
+    recurrence: taylor::Recurrence,
     pinion_torque: f64,
     gear_torque: f64,
     /// Pinion angles in [0, 2π) where the stiffness is continuous but not smooth (pit edges
@@ -662,6 +694,8 @@ pub struct GearDynamics<S: MeshStiffness> {
     pending: RefCell<Box<PendingStep>>,
     /// Communication time, s.
     time: f64,
+    /// Its rounding residual, s (compensated summation of the steps).
+    time_residual: f64,
     /// State at `time`, reached from the grid point by a partial step (not committed).
     x: State,
     /// Segment of `x` (see `locate`).
@@ -843,6 +877,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 steps: None,
                 series: Series::zeroed(),
             })),
+            recurrence: taylor::Recurrence::new(&coef, &filter),
             coef,
             pinion_torque: 0.0,
             gear_torque: 0.0,
@@ -856,6 +891,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 window,
             },
             time: 0.0,
+            time_residual: 0.0,
             x: [0.0; STATE_LEN],
             segment,
             window,
@@ -930,6 +966,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         x[MECH..].copy_from_slice(&self.filter.rest_state(a1));
         self.x = x;
         self.time = 0.0;
+        self.time_residual = 0.0;
         self.segment = segment;
         self.window = window;
         self.anchor_grid();
@@ -1028,6 +1065,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         filter.copy_from_slice(&x[MECH..]);
         DynamicsState {
             time: self.time,
+            time_residual: self.time_residual,
             pinion_phi: x[THETA1],
             pinion_w: x[OMEGA1],
             gear_phi: x[THETA2],
@@ -1051,6 +1089,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
     pub fn set_state(&mut self, state: &DynamicsState) {
         self.pending.get_mut().steps = None;
         self.time = state.time;
+        self.time_residual = state.time_residual;
         self.x[..MECH].copy_from_slice(&state.mechanical());
         self.x[MECH..].copy_from_slice(&state.filter);
         self.pinion_torque = state.pinion_torque;
@@ -1110,11 +1149,14 @@ impl<S: MeshStiffness> GearDynamics<S> {
     /// Advances the model by `h` seconds (a communication step). Allocation-free and
     /// deterministic. On error the state is left as it was before the call.
     ///
-    /// The internal steps live on their own grid (anchored at the start, at input changes
-    /// and at tooth entries/exits), untouched by communication points: the grid is advanced
-    /// over every full internal step that ends by `t + h`, and the state at `t + h` is reached
-    /// from the last grid point by a partial step that is not committed. With constant inputs
-    /// the result at a time T is therefore the same whatever communication steps led there.
+    /// The internal steps live on their own grid (anchored at the start and at input
+    /// changes), untouched by communication points: the grid is advanced over every full
+    /// internal step that ends by `t + h`, and the state at `t + h` is reached from the last
+    /// grid point by a partial step that is not committed. With constant inputs the result at
+    /// a time T is therefore the same whatever communication steps led there. The time is
+    /// summed with compensation, and a communication point within a few ulp of a grid point
+    /// is that grid point ([`grid_snap`]), so a master stepping by the internal step (or a
+    /// multiple) never needs a partial step.
     pub fn advance(&mut self, h: f64) -> Result<(), DynamicsError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(DynamicsError::InvalidStep(h));
@@ -1129,10 +1171,10 @@ impl<S: MeshStiffness> GearDynamics<S> {
             // Refused before any work: the full-length steps alone exceed the budget.
             return Err(too_many);
         }
-        let target = self.time + h;
+        let (target, residual) = compensated_sum(self.time, self.time_residual, h);
         match self.integrate_to(target) {
             Integration::Done => {
-                self.time = target;
+                (self.time, self.time_residual) = (target, residual);
                 Ok(())
             }
             Integration::NonFinite => Err(DynamicsError::NonFinite {
@@ -1158,9 +1200,10 @@ impl<S: MeshStiffness> GearDynamics<S> {
         // recomputes it from the same grid state (deterministic), so even one left by a failed
         // call is valid.
         let mut pending_steps = pending.steps;
+        let snap = grid_snap(target);
         loop {
             let t_next = grid.anchor_time + (grid.steps + 1) as f64 * step;
-            if t_next > target {
+            if t_next - target > snap {
                 break;
             }
             let mut cursor = Cursor::at(&grid);
@@ -1171,7 +1214,10 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 work.stats.taylor_steps += 1;
                 Integration::Done
             } else {
-                self.integrate_interval(&mut cursor, step, &mut work)
+                // The step is integrated in pieces, in the pending slot as scratch.
+                pending_steps = None;
+                let mut slot = self.pending.borrow_mut();
+                self.integrate_interval(&mut cursor, step, &mut work, &mut slot.series)
             };
             if result != Integration::Done {
                 return result;
@@ -1185,7 +1231,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         // The partial step from the grid point to the target (not committed).
         let mut cursor = Cursor::at(&grid);
         let t_grid = grid.anchor_time + grid.steps as f64 * step;
-        if target > t_grid {
+        if target - t_grid > snap {
             let fraction = (target - t_grid) / step;
             let reuse = pending_steps == Some(grid.steps) || {
                 let mut slot = self.pending.borrow_mut();
@@ -1205,7 +1251,15 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 inside
             };
             if !evaluated {
-                let result = self.integrate_interval(&mut cursor, target - t_grid, &mut work);
+                pending_steps = None;
+                let mut slot = self.pending.borrow_mut();
+                let result = self.integrate_interval(
+                    &mut cursor,
+                    target - t_grid,
+                    &mut work,
+                    &mut slot.series,
+                );
+                drop(slot);
                 if result != Integration::Done {
                     self.pending.get_mut().steps = pending_steps;
                     return result;
@@ -1242,11 +1296,9 @@ impl<S: MeshStiffness> GearDynamics<S> {
     fn series_into(&self, series: &mut Series, x: &State, h: f64, k: &taylor::LocalStiffness) {
         let (xm, xf) = split(x);
         series.compute(
-            &self.coef,
+            &self.recurrence,
             (self.pinion_torque, self.gear_torque),
-            &self.filter,
-            xm,
-            xf,
+            (xm, xf),
             h,
             k,
         )
@@ -1276,7 +1328,13 @@ impl<S: MeshStiffness> GearDynamics<S> {
 
     /// Integrates `cursor` over `len` seconds: Taylor steps where possible, Runge–Kutta
     /// steps elsewhere, every step that would cross a segment end or kink split there.
-    fn integrate_interval(&self, cursor: &mut Cursor, len: f64, work: &mut Work) -> Integration {
+    fn integrate_interval(
+        &self,
+        cursor: &mut Cursor,
+        len: f64,
+        work: &mut Work,
+        scratch: &mut Series,
+    ) -> Integration {
         let mut remaining = len;
         let mut switches = 0;
         while remaining > 0.0 {
@@ -1285,7 +1343,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
             }
             work.trials += 1;
             let mut h = self.rk_step(cursor);
-            match self.taylor_substep(cursor, remaining, &mut work.stats) {
+            match self.taylor_substep(cursor, remaining, &mut work.stats, scratch) {
                 Taylor::Taken(taken) => {
                     remaining = if taken >= remaining {
                         0.0
@@ -1321,13 +1379,14 @@ impl<S: MeshStiffness> GearDynamics<S> {
 
     /// One Taylor step of at most `remaining` seconds (the remaining time split into equal
     /// steps no longer than allowed), ending early on a segment end or kink that it crosses;
-    /// returns the time taken, or `None` (nothing changed) where a Runge–Kutta step must be
-    /// taken instead.
+    /// returns the time taken, or `None` (nothing changed but `series`, the scratch for the
+    /// step's series) where a Runge–Kutta step must be taken instead.
     fn taylor_substep(
         &self,
         cursor: &mut Cursor,
         remaining: f64,
         stats: &mut IntegratorStats,
+        series: &mut Series,
     ) -> Taylor {
         let (local, longest) = match self.taylor_local(&cursor.x, &cursor.window) {
             Ok(found) => found,
@@ -1344,10 +1403,9 @@ impl<S: MeshStiffness> GearDynamics<S> {
         } else {
             remaining / pieces
         };
-        let mut series = Series::zeroed();
-        self.series_into(&mut series, &cursor.x, h, &local.stiffness);
+        self.series_into(series, &cursor.x, h, &local.stiffness);
         let theta0 = cursor.x[THETA1];
-        let Some(theta_end) = series_fits(&series, &local) else {
+        let Some(theta_end) = series_fits(series, &local) else {
             return Taylor::NotHere;
         };
         let window = cursor.window;
@@ -1926,6 +1984,24 @@ fn breakpoint_tolerance(target: f64) -> f64 {
 mod tests {
     use super::*;
     use crate::geometry::GearPairParams;
+
+    #[test]
+    fn compensated_time_lands_on_multiples_of_the_step() {
+        let h = 1.0 / 51_200.0;
+        let (mut time, mut residual) = (0.0, 0.0);
+        let mut plain = 0.0;
+        for n in 1..=1_000_000u32 {
+            (time, residual) = compensated_sum(time, residual, h);
+            plain += h;
+            if n % 1000 == 0 {
+                // n·h rounded once: the grid's own formula for its n-th point.
+                assert_eq!(time, f64::from(n) * h, "step {n}");
+            }
+        }
+        // Plain summation drifts by far more than the snap tolerance.
+        let drift = (plain - 1e6 * h).abs();
+        assert!(drift > 100.0 * grid_snap(time), "{drift:e}");
+    }
 
     #[test]
     fn defaults_are_the_annuli_of_the_default_pair() {

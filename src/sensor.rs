@@ -136,27 +136,10 @@ impl ButterworthLowPass {
         }
     }
 
-    /// One order of the filter's Taylor series over a step of length h, in coefficients scaled
-    /// by the step (`x⁽ⁿ⁾(0)·hⁿ/n!`): the states' coefficients n + 1 from their coefficients n
-    /// (`row`), the input's coefficient n and r = h/(n + 1). The sections form a chain, so
-    /// each section's input is the previous section's output at the same order.
-    #[inline(always)]
-    pub fn taylor_next(
-        &self,
-        row: &[f64; MAX_FILTER_ORDER],
-        input: f64,
-        r: f64,
-    ) -> [f64; MAX_FILTER_ORDER] {
-        let mut next = [0.0; MAX_FILTER_ORDER];
-        let mut u = input;
-        for k in 0..self.section_count {
-            let s = self.sections[k];
-            let (p, q) = (row[2 * k], row[2 * k + 1]);
-            next[2 * k] = r * q;
-            next[2 * k + 1] = r * (s.omega_sq * (u - p) - s.two_zeta_omega * q);
-            u = p;
-        }
-        next
+    /// Each second-order section's (ω², 2ζω), 1/s² and 1/s; zero for the sections beyond
+    /// the order (a zero section driven from rest stays at rest).
+    pub fn section_coefficients(&self) -> [(f64, f64); MAX_FILTER_ORDER / 2] {
+        self.sections.map(|s| (s.omega_sq, s.two_zeta_omega))
     }
 
     /// The fastest rate of the filter, rad/s: the modulus of its poles (ω_c).
@@ -239,19 +222,6 @@ mod tests {
         f.derivative(&z, 3.5, &mut dz);
         assert!(dz[..f.state_count()].iter().all(|&d| d == 0.0));
         assert_eq!(f.output(&z), 3.5);
-    }
-
-    #[test]
-    fn taylor_series_at_rest_under_a_constant_input_is_constant() {
-        let f = ButterworthLowPass::new(SensorParams::default()).unwrap();
-        let z = f.rest_state(2.5);
-        let next = f.taylor_next(&z, 2.5, 1e-5);
-        assert!(next.iter().all(|&c| c == 0.0), "{next:?}");
-        // A unit step of the input moves only the first section's rate, by ω_c²·r.
-        let kick = f.taylor_next(&z, 3.5, 1e-5);
-        let w2 = f.fastest_rate().powi(2);
-        assert!((kick[1] - w2 * 1e-5).abs() < 1e-12 * w2 * 1e-5);
-        assert!(kick.iter().enumerate().all(|(i, &c)| i == 1 || c == 0.0));
     }
 
     #[test]
