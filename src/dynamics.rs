@@ -791,11 +791,14 @@ enum Taylor {
 const MAX_TAYLOR_STEPS_PER_STEP: f64 = 64.0;
 
 /// Most Taylor steps the rest of an internal step may be split into: next to a pit edge,
-/// where the cells are narrowest, about 200 at 30 Hz.
-const MAX_TAYLOR_PIECES: f64 = 1024.0;
+/// where the cells are narrowest, about 800 at 30 Hz.
+const MAX_TAYLOR_PIECES: f64 = 4096.0;
 
-/// Rotation of a Runge–Kutta step in a rough cell, rad: an eighth of the narrowest cell.
-const ROUGH_STEP_ANGLE: f64 = cells::MIN_CELL_WIDTH / 8.0;
+/// Rotation of a Runge–Kutta step in a rough cell, rad: half the narrowest cell. Against a
+/// Butcher6 reference at a 64× shorter step the largest error of the default run is the same
+/// (1.9·10⁻⁸ of v1) as with steps of an eighth of a 4× wider rough cell, at a quarter of the
+/// Runge–Kutta steps.
+const ROUGH_STEP_ANGLE: f64 = cells::MIN_CELL_WIDTH / 2.0;
 
 /// Result of one attempted substep.
 enum Substep {

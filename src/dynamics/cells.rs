@@ -24,7 +24,7 @@ const D: usize = STIFFNESS_DEGREE;
 /// Widest cell, rad of pinion angle: one 51.2 kHz sample at up to ≈ 65 Hz pinion speed.
 pub(super) const MAX_CELL_WIDTH: f64 = 8e-3;
 /// Narrowest cell, rad; one that still fails the fit is rough.
-pub(super) const MIN_CELL_WIDTH: f64 = 2e-5;
+pub(super) const MIN_CELL_WIDTH: f64 = 5e-6;
 /// Largest fit error accepted, relative to the stiffness.
 pub(super) const FIT_TOLERANCE: f64 = 1e-9;
 
