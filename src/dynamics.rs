@@ -722,7 +722,7 @@ impl Window {
 /// θ1 at the end of a Taylor step if the step is valid throughout: the teeth stay in contact
 /// and θ1 stays where the stiffness polynomial holds.
 fn series_fits(series: &Series, local: &cells::Local) -> Option<f64> {
-    let (theta_end, _) = series.theta1_at(1.0);
+    let theta_end = series.theta1_end();
     let fits = series.delta_lower_bound > 0.0
         && theta_end >= local.reach_lo
         && theta_end <= local.reach_hi;
@@ -748,6 +748,16 @@ struct Grid {
     /// Segment and window of `x`.
     segment: ContactSegment,
     window: Window,
+}
+
+impl Grid {
+    /// Time of grid point `steps`, s.
+    #[inline]
+    fn time_of(&self, steps: u64) -> f64 {
+        // Through i64: f64 from u64 has no single SSE2 instruction, from i64 it has (a count
+        // of steps never reaches 2⁶³).
+        self.anchor_time + steps as i64 as f64 * self.step
+    }
 }
 
 /// A state being integrated, with its segment and smooth window.
@@ -1205,7 +1215,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         let mut pending_steps = pending.steps;
         let snap = grid_snap(target);
         loop {
-            let t_next = grid.anchor_time + (grid.steps + 1) as f64 * step;
+            let t_next = grid.time_of(grid.steps + 1);
             if t_next - target > snap {
                 break;
             }
@@ -1233,7 +1243,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         }
         // The partial step from the grid point to the target (not committed).
         let mut cursor = Cursor::at(&grid);
-        let t_grid = grid.anchor_time + grid.steps as f64 * step;
+        let t_grid = grid.time_of(grid.steps);
         if target - t_grid > snap {
             let fraction = (target - t_grid) / step;
             let reuse = pending_steps == Some(grid.steps) || {
@@ -1345,8 +1355,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 return Integration::OverBudget;
             }
             work.trials += 1;
-            let mut h = self.rk_step(cursor);
-            match self.taylor_substep(cursor, remaining, &mut work.stats, scratch) {
+            let rough = match self.taylor_substep(cursor, remaining, &mut work.stats, scratch) {
                 Taylor::Taken(taken) => {
                     remaining = if taken >= remaining {
                         0.0
@@ -1358,8 +1367,12 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 // The stiffness has a √-type edge in the cell: Runge–Kutta steps so short
                 // that several cross the cell keep the error of that edge below the Taylor
                 // steps' (the cells there are narrower than a refined step).
-                Taylor::Rough => h = h.min(ROUGH_STEP_ANGLE / cursor.x[OMEGA1].abs()),
-                Taylor::NotHere => {}
+                Taylor::Rough => true,
+                Taylor::NotHere => false,
+            };
+            let mut h = self.rk_step(cursor);
+            if rough {
+                h = h.min(ROUGH_STEP_ANGLE / cursor.x[OMEGA1].abs());
             }
             let h = h.min(remaining);
             match self.substep(
@@ -1395,15 +1408,15 @@ impl<S: MeshStiffness> GearDynamics<S> {
             Ok(found) => found,
             Err(why) => return why,
         };
-        let pieces = (remaining / longest).ceil();
-        if pieces > MAX_TAYLOR_PIECES {
-            // A pinion far faster than the cells allow (a runaway speed): Runge–Kutta, whose
-            // breakpoint budget ends such a step quickly.
-            return Taylor::NotHere;
-        }
-        let h = if pieces <= 1.0 {
+        let h = if remaining <= longest {
             remaining
         } else {
+            let pieces = (remaining / longest).ceil();
+            if pieces > MAX_TAYLOR_PIECES {
+                // A pinion far faster than the cells allow (a runaway speed): Runge–Kutta,
+                // whose breakpoint budget ends such a step quickly.
+                return Taylor::NotHere;
+            }
             remaining / pieces
         };
         self.series_into(series, &cursor.x, h, &local.stiffness);

@@ -676,7 +676,7 @@ const INV_TAU: f64 = 1.0 / TAU;
 /// ⌊x⌋ without a libm call (the baseline x86-64 target has no rounding instruction), for
 /// |x| < 2⁶³.
 #[inline]
-fn floor(x: f64) -> f64 {
+pub(crate) fn floor(x: f64) -> f64 {
     let t = x as i64 as f64;
     if t > x { t - 1.0 } else { t }
 }

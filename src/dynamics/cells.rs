@@ -137,7 +137,7 @@ impl StiffnessCells {
     /// cell.
     #[inline]
     pub(super) fn local(&self, theta: f64, window: &Window) -> Option<Local> {
-        let mut rev = (theta / TAU).floor();
+        let mut rev = crate::tvms::floor(theta / TAU);
         let mut r = theta - rev * TAU;
         if r >= TAU {
             r -= TAU;

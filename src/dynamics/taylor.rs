@@ -188,6 +188,17 @@ impl Series {
         row_into(&acc, x, z);
     }
 
+    /// θ1 at the end of the step (the sum [`end`](Self::end) gives, without the rest).
+    #[inline]
+    pub(super) fn theta1_end(&self) -> f64 {
+        self.rows[..ORDER]
+            .iter()
+            .rev()
+            .fold(self.rows[ORDER][THETA].lo(), |sum, row| {
+                sum + row[THETA].lo()
+            })
+    }
+
     /// θ1 at fraction `s`, and dθ1/ds.
     #[inline]
     pub(super) fn theta1_at(&self, s: f64) -> (f64, f64) {
@@ -258,8 +269,11 @@ impl Orders<'_> {
             }
             self.kappa[N] += correction;
         }
-        let force = rec.mesh_damping * self.delta_dot[N]
-            + dot(&self.kappa[..=N], &self.delta_reversed[ORDER - N..]);
+        // The newest coefficients (δ_N, δ̇_N) come in last: the older terms' sum is ready by
+        // then, so the chain from one order's force to the next stays a few operations long.
+        let older = dot(&self.kappa[1..=N], &self.delta_reversed[ORDER + 1 - N..]);
+        let force = (older + self.kappa[0] * self.delta_reversed[ORDER - N])
+            + rec.mesh_damping * self.delta_dot[N];
         let r = self.h * INV_ORDER[N];
         // (c1·ẏ1 + k1·y1)/m1, (c2·ẏ2 + k2·y2)/m2.
         let bearings = rec.damping_rate * row[V] + rec.stiffness_rate * row[Y];
