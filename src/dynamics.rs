@@ -55,7 +55,10 @@
 //! by `t + h` and reaches `t + h` itself by a partial step from the last grid point, which is
 //! not committed. So with constant inputs the state at a time T does not depend on the
 //! communication steps that got there (up to the rounding of T itself), and setting the same
-//! torques again every step changes nothing. The system is autonomous within a
+//! torques again every step changes nothing. The communication time is summed with a
+//! compensation term (n steps of h give n·h rounded once), and a communication point within
+//! 4 ulp of a grid point is that grid point, so a master that steps by the grid step (or a
+//! multiple) never needs a partial step. The system is autonomous within a
 //! communication step, so time is only a label. Same state + same inputs → bit-identical
 //! result; no allocation. θ1 and θ2 are unreduced, so δ = r_b1·θ1 − r_b2·θ2 + … loses
 //! digits as the angles grow: after an hour at 30 Hz (θ1 ≈ 7·10⁵ rad) its rounding is
