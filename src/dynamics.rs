@@ -679,11 +679,13 @@ pub struct GearDynamics<S: MeshStiffness> {
     /// The stiffness as polynomial cells for the Taylor steps (`None`: Runge–Kutta only).
     cells: Option<Arc<StiffnessCells>>,
     /// Longest Taylor step, s: [`DynamicsParams::taylor_h_omega`] over the fastest
-    /// eigenvalue.
+    /// eigenvalue (0: no Taylor steps, see `set_taylor_max_step`).
     taylor_max_step: f64,
     coef: Coefficients,
     /// The same, as the Taylor recurrence uses them.
     recurrence: taylor::Recurrence,
+    /// sqrt(k̄·m_e), N·s/m: c_m = 2ζ times it.
+    mesh_damping_scale: f64,
     pinion_torque: f64,
     gear_torque: f64,
     /// Pinion angles in [0, 2π) where the stiffness is continuous but not smooth (pit edges
@@ -861,6 +863,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         positive("healthy_mean_stiffness", healthy_mean_stiffness)?;
         let filter = ButterworthLowPass::new(params.sensor)?;
         let m_e = geometry.equivalent_mass(params.pinion_inertia, params.gear_inertia);
+        let mesh_damping_scale = (healthy_mean_stiffness * m_e).sqrt();
         let coef = Coefficients {
             rb1: geometry.pinion_base_radius,
             rb2: geometry.gear_base_radius,
@@ -872,7 +875,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
             k2: params.gear_bearing_stiffness,
             c1: params.pinion_bearing_damping,
             c2: params.gear_bearing_damping,
-            mesh_damping: 2.0 * params.mesh_damping_ratio * (healthy_mean_stiffness * m_e).sqrt(),
+            mesh_damping: 2.0 * params.mesh_damping_ratio * mesh_damping_scale,
         };
         let segment = stiffness.segment_at(0.0);
         let window = Window {
@@ -895,6 +898,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
             })),
             recurrence: taylor::Recurrence::new(&coef, &filter),
             coef,
+            mesh_damping_scale,
             pinion_torque: 0.0,
             gear_torque: 0.0,
             kinks,
@@ -923,20 +927,42 @@ impl<S: MeshStiffness> GearDynamics<S> {
     /// allows.
     fn build_cells(&mut self) {
         self.pending.get_mut().steps = None;
-        if self.params.integrator != Integrator::TaylorSeries
-            || !self.stiffness.repeats_every_revolution()
-        {
-            self.cells = None;
-            return;
+        self.cells = (self.params.integrator == Integrator::TaylorSeries
+            && self.stiffness.repeats_every_revolution())
+        .then(|| Arc::new(StiffnessCells::build(&self.stiffness, &self.kinks)));
+        self.set_taylor_max_step();
+    }
+
+    /// The longest Taylor step from the fastest rate of the model at its largest stiffness;
+    /// 0 (no Taylor steps) without cells or for a model far faster than its grid: a
+    /// near-massless body, say, would take thousands of Taylor steps per internal step, and
+    /// Runge–Kutta is then the honest tool (it diverges at once, and the step is refused,
+    /// instead of crawling).
+    fn set_taylor_max_step(&mut self) {
+        self.taylor_max_step = 0.0;
+        if let Some(cells) = &self.cells {
+            let rate =
+                fastest_rate(&self.coef, cells.max_stiffness).max(self.filter.fastest_rate());
+            let longest = self.params.taylor_h_omega / rate;
+            if longest * MAX_TAYLOR_STEPS_PER_STEP >= self.params.max_step {
+                self.taylor_max_step = longest;
+            }
         }
-        let cells = StiffnessCells::build(&self.stiffness, &self.kinks);
-        let rate = fastest_rate(&self.coef, cells.max_stiffness).max(self.filter.fastest_rate());
-        self.taylor_max_step = self.params.taylor_h_omega / rate;
-        // A model far faster than its grid (a near-massless body, say) would take thousands
-        // of Taylor steps per internal step; Runge–Kutta is then the honest tool (it diverges
-        // at once, and the step is refused, instead of crawling).
-        let usable = self.taylor_max_step * MAX_TAYLOR_STEPS_PER_STEP >= self.params.max_step;
-        self.cells = usable.then(|| Arc::new(cells));
+    }
+
+    /// Changes the mesh damping ratio ζ (a tunable parameter) in place: the state, the step
+    /// grid and the stiffness cells stay, and the next steps use c_m = 2ζ·sqrt(k̄·m_e). The
+    /// result is bit-identical to building the model anew with the new ratio and restoring
+    /// the state with [`set_state`](Self::set_state), without that build's allocations and
+    /// cells. The ratio must be finite and non-negative.
+    pub fn set_mesh_damping_ratio(&mut self, ratio: f64) -> Result<(), DynamicsError> {
+        non_negative("mesh_damping_ratio", ratio)?;
+        self.params.mesh_damping_ratio = ratio;
+        self.coef.mesh_damping = 2.0 * ratio * self.mesh_damping_scale;
+        self.recurrence = taylor::Recurrence::new(&self.coef, &self.filter);
+        self.set_taylor_max_step();
+        self.pending.get_mut().steps = None;
+        Ok(())
     }
 
     /// Starts a run at time 0: θ1 = `pinion_phi_start` (rad), ω1 = `pinion_w_start` (rad/s),
@@ -1326,6 +1352,9 @@ impl<S: MeshStiffness> GearDynamics<S> {
     #[inline]
     fn taylor_local(&self, x: &State, window: &Window) -> Result<(cells::Local, f64), Taylor> {
         let cells = self.cells.as_ref().ok_or(Taylor::NotHere)?;
+        if self.taylor_max_step <= 0.0 {
+            return Err(Taylor::NotHere);
+        }
         let (theta, omega) = (x[THETA1], x[OMEGA1]);
         let local = cells.local(theta, window).ok_or(Taylor::Rough)?;
         let room = if omega >= 0.0 {

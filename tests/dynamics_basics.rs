@@ -80,6 +80,54 @@ fn balanced_torques_conserve_angular_momentum_and_mean_speed() {
 }
 
 #[test]
+fn changing_the_mesh_damping_in_place_equals_a_rebuilt_model() {
+    let params = DynamicsParams::default();
+    let mut a = scenario(SyntheticStiffness::pitted(0.3), params, 0.0);
+    for _ in 0..777 {
+        a.advance(1.0 / FS).unwrap();
+    }
+    let (before, stats) = (a.state(), a.stats());
+    a.set_mesh_damping_ratio(0.15).unwrap();
+    // The reference: a model built with the new ratio, restored to the same state.
+    let mut b = scenario(
+        SyntheticStiffness::pitted(0.3),
+        DynamicsParams {
+            mesh_damping_ratio: 0.15,
+            ..params
+        },
+        1.0,
+    );
+    b.set_state(&before);
+    assert_eq!(a.mesh_damping(), b.mesh_damping());
+    assert!(
+        a.mesh_damping()
+            > 2.0 * scenario(SyntheticStiffness::pitted(0.3), params, 0.0).mesh_damping()
+    );
+    for _ in 0..2000 {
+        a.advance(1.0 / FS).unwrap();
+        b.advance(1.0 / FS).unwrap();
+    }
+    assert!(a.stats().taylor_steps > stats.taylor_steps + 1000);
+    assert_eq!(
+        a.state().to_array().map(f64::to_bits),
+        b.state().to_array().map(f64::to_bits)
+    );
+    // Bad ratios are refused and change nothing.
+    let kept = a.state();
+    for bad in [-0.1, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            a.set_mesh_damping_ratio(bad),
+            Err(DynamicsError::InvalidParameter {
+                name: "mesh_damping_ratio",
+                ..
+            })
+        ));
+    }
+    assert_eq!(a.state(), kept);
+    assert_eq!(a.mesh_damping(), b.mesh_damping());
+}
+
+#[test]
 fn snapshot_round_trip_continues_bit_identically() {
     let mut a = scenario(
         SyntheticStiffness::pitted(0.3),

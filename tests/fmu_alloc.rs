@@ -58,6 +58,10 @@ fn do_step_allocates_nothing_with_logging_off() {
     COUNTING.with(|c| c.set(true));
     for i in 1..=10_000 {
         let torque = [20.0 + (i as f64 * 1e-3).sin(), -52.0];
+        if i == 5_000 {
+            // A tunable parameter changed mid-run is taken without a rebuild.
+            assert_eq!(s.set_real(vr::MESH_DAMPING_RATIO, 0.1), OK);
+        }
         let st = unsafe {
             (s.api.set_real)(s.c, inputs.as_ptr(), 2, torque.as_ptr())
                 | (s.api.do_step)(s.c, i as f64 * h, h, 1)

@@ -107,8 +107,8 @@ pub struct GearFmu {
     pub pinion_w_start: f64,
     tables: Option<Tables>,
     model: Option<GearDynamics<SharedTable>>,
-    /// `mesh.damping_ratio` changed since the dynamics was built.
-    rebuild_dynamics: bool,
+    /// `mesh.damping_ratio` changed since the dynamics last took it.
+    damping_changed: bool,
     out: DynamicsOutputs,
 }
 
@@ -131,7 +131,7 @@ impl Default for GearFmu {
             pinion_w_start: 2.0 * std::f64::consts::PI * 30.0,
             tables: None,
             model: None,
-            rebuild_dynamics: false,
+            damping_changed: false,
             out: zero_outputs(),
         }
     }
@@ -461,22 +461,19 @@ impl Model for GearFmu {
             .map_err(dynamics_error)?;
         self.out = model.outputs();
         self.model = Some(model);
-        self.rebuild_dynamics = false;
+        self.damping_changed = false;
         Ok(())
     }
 
     fn do_step(&mut self, _time: f64, step: f64) -> Result<(), StepError> {
-        if self.rebuild_dynamics {
-            // A tunable parameter changed: same tables and state, new coefficients.
-            let state = self.model.as_ref().map(GearDynamics::state);
-            let mut fresh = self
-                .new_dynamics()
-                .map_err(|e| StepError::Error(e.message))?;
-            if let Some(s) = state {
-                fresh.set_state(&s);
+        if self.damping_changed {
+            // The tunable parameter changed: the same model and state, a new mesh damping.
+            if let Some(model) = self.model.as_mut() {
+                model
+                    .set_mesh_damping_ratio(self.dynamics.mesh_damping_ratio)
+                    .map_err(|e| StepError::Error(dynamics_error(e).message))?;
             }
-            self.model = Some(fresh);
-            self.rebuild_dynamics = false;
+            self.damping_changed = false;
         }
         let Some(model) = self.model.as_mut() else {
             return Err(StepError::Error("the model is not initialized".into()));
@@ -544,7 +541,7 @@ impl Model for GearFmu {
         model.set_state(&DynamicsState::from_array(array));
         self.out = model.outputs();
         self.model = Some(model);
-        self.rebuild_dynamics = false;
+        self.damping_changed = false;
         Ok(())
     }
 }

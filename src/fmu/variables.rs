@@ -395,7 +395,7 @@ pub static VARIABLES: [V; 49] = [
         |m| m.dynamics.mesh_damping_ratio,
         Some(|m, x| {
             m.dynamics.mesh_damping_ratio = x;
-            m.rebuild_dynamics = true;
+            m.damping_changed = true;
         }),
     )
     .tunable_parameter()
