@@ -415,6 +415,22 @@ pub enum DynamicsError {
         /// The largest internal step in effect, s.
         max_step: f64,
     },
+    /// The time or the step grid of the state is not usable (non-finite, a grid step that is
+    /// not positive, a grid point far behind the time): a corrupt snapshot was restored. The
+    /// step is refused before any work.
+    #[error(
+        "the model's clock is corrupt (t = {time} s, residual {residual} s, grid point at          {grid_time} s, grid step {grid_step} s); restore a valid state or initialize"
+    )]
+    InvalidClock {
+        /// Time, s.
+        time: f64,
+        /// Its rounding residual, s.
+        residual: f64,
+        /// Time of the committed grid point, s.
+        grid_time: f64,
+        /// Grid step, s.
+        grid_step: f64,
+    },
 }
 
 fn positive(name: &'static str, value: f64) -> Result<(), DynamicsError> {
@@ -1214,6 +1230,24 @@ impl<S: MeshStiffness> GearDynamics<S> {
             return Err(too_many);
         }
         let (target, residual) = compensated_sum(self.time, self.time_residual, h);
+        let grid_time = self.grid.time_of(self.grid.steps);
+        let grid_step = self.grid.step;
+        // A restored snapshot is accepted as it is, so its clock is checked here: a NaN time
+        // or a grid far behind would otherwise spin through the whole step budget.
+        let clock_ok = target.is_finite()
+            && residual.is_finite()
+            && grid_time.is_finite()
+            && grid_step.is_finite()
+            && grid_step > 0.0
+            && (target - grid_time) / grid_step <= MAX_STEPS_PER_ADVANCE as f64;
+        if !clock_ok {
+            return Err(DynamicsError::InvalidClock {
+                time: self.time,
+                residual: self.time_residual,
+                grid_time,
+                grid_step,
+            });
+        }
         match self.integrate_to(target) {
             Integration::Done => {
                 (self.time, self.time_residual) = (target, residual);

@@ -128,6 +128,48 @@ fn changing_the_mesh_damping_in_place_equals_a_rebuilt_model() {
 }
 
 #[test]
+fn a_corrupt_clock_in_a_snapshot_is_refused_before_any_work() {
+    let mut d = scenario(
+        SyntheticStiffness::pitted(0.3),
+        DynamicsParams::default(),
+        0.0,
+    );
+    for _ in 0..100 {
+        d.advance(1.0 / FS).unwrap();
+    }
+    let good = d.state();
+    type Corruption = fn(&mut DynamicsState);
+    let corrupt: [(&str, Corruption); 7] = [
+        ("time NaN", |s| s.time = f64::NAN),
+        ("residual NaN", |s| s.time_residual = f64::INFINITY),
+        ("anchor NaN", |s| s.grid_anchor_time = f64::NAN),
+        ("grid step zero", |s| s.grid_step = 0.0),
+        ("grid step negative", |s| s.grid_step = -1e-5),
+        ("grid step NaN", |s| s.grid_step = f64::NAN),
+        ("grid far behind", |s| s.grid_anchor_time = -1e6),
+    ];
+    for (what, corrupt) in corrupt {
+        let mut s = good;
+        corrupt(&mut s);
+        d.set_state(&s);
+        let stats = d.stats();
+        let err = d.advance(1.0 / FS).unwrap_err();
+        assert!(
+            matches!(err, DynamicsError::InvalidClock { .. }),
+            "{what}: {err}"
+        );
+        // Refused before any work, and nothing changed.
+        assert_eq!(d.stats(), stats, "{what}");
+        assert_eq!(
+            d.state().to_array().map(f64::to_bits),
+            s.to_array().map(f64::to_bits)
+        );
+    }
+    d.set_state(&good);
+    d.advance(1.0 / FS).unwrap();
+}
+
+#[test]
 fn snapshot_round_trip_continues_bit_identically() {
     let mut a = scenario(
         SyntheticStiffness::pitted(0.3),
