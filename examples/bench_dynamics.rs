@@ -4,8 +4,9 @@
 //!
 //! `cargo run --release --example bench_dynamics [-- --runs N] [--only I]` prints, per configuration,
 //! the median wall time of N runs (default 5), the internal step count, ns per internal step,
-//! and the accuracy: the largest difference over the run's samples against a 4× finer
-//! internal step, per output, relative to the output's largest magnitude.
+//! and the accuracy: the largest difference over the first second's samples against a 4× finer
+//! internal step, per output, relative to the output's largest magnitude; then the default
+//! against Butcher6 at a 64× shorter step, which also refines the steps next to pit edges.
 
 use anyhow::Result;
 use pitted_gear_pair::dynamics::{
@@ -149,14 +150,7 @@ fn main() -> Result<()> {
         let acc_steps = FS as usize;
         let coarse = run(&mut s.model(config, max_step)?, acc_steps, 1)?;
         let fine = run(&mut s.model(config, max_step / 4.0)?, acc_steps, 1)?;
-        let mut err = [0.0f64; 4];
-        let mut scale = [0.0f64; 4];
-        for (c, f) in coarse.iter().zip(&fine) {
-            for k in 0..4 {
-                err[k] = err[k].max((c[k] - f[k]).abs());
-                scale[k] = scale[k].max(f[k].abs());
-            }
-        }
+        let err = relative_errors(&coarse, &fine);
         println!(
             "{integrator:?} ({method:?} x{substeps}) max_step {max_step:.3e} s: median wall {median:.4} s (min {:.4}), median CPU {median_cpu:.4} s; \
              {} steps ({} Taylor, {} at breakpoints, {} secant steps), {:.1} ns CPU/step; \
@@ -167,11 +161,39 @@ fn main() -> Result<()> {
             stats.events,
             stats.event_iterations,
             median_cpu / stats.substeps as f64 * 1e9,
-            err[0] / scale[0],
-            err[1] / scale[1],
-            err[2] / scale[2],
-            err[3] / scale[3],
+            err[0],
+            err[1],
+            err[2],
+            err[3],
+        );
+    }
+    if only.is_none_or(|o| o == 0) {
+        // The 4x finer step above leaves the Runge-Kutta steps next to pit edges (a fixed
+        // rotation each) as they are; an independent reference refines those too.
+        let acc_steps = FS as usize / 4;
+        let default = run(&mut s.model(taylor, grid)?, acc_steps, 1)?;
+        let reference = rk(RungeKutta::Butcher6, 16);
+        let reference = run(&mut s.model(reference, grid / 4.0)?, acc_steps, 1)?;
+        let err = relative_errors(&default, &reference);
+        println!(
+            "Taylor default against Butcher6 at a 64x shorter step, first 0.25 s: \
+             rel. error y1 {:.1e}, v1 {:.1e}, dte {:.1e}, sensor {:.1e}",
+            err[0], err[1], err[2], err[3],
         );
     }
     Ok(())
+}
+
+/// Largest difference of each sampled output between two runs, relative to the output's
+/// largest magnitude in `reference`.
+fn relative_errors(run: &[[f64; 4]], reference: &[[f64; 4]]) -> [f64; 4] {
+    let mut err = [0.0f64; 4];
+    let mut scale = [0.0f64; 4];
+    for (c, f) in run.iter().zip(reference) {
+        for k in 0..4 {
+            err[k] = err[k].max((c[k] - f[k]).abs());
+            scale[k] = scale[k].max(f[k].abs());
+        }
+    }
+    std::array::from_fn(|k| err[k] / scale[k])
 }

@@ -229,7 +229,7 @@ pub struct DynamicsParams {
     /// Mesh damping ratio ζ (c_m = 2ζ·sqrt(k̄·m_e)), dimensionless.
     pub mesh_damping_ratio: f64,
     /// Internal step, s: the grid of committed states, independent of the communication
-    /// points. The default, 1/51 200 s, is one Taylor step (order 14) at h·|λ| ≈ 1.3 for the
+    /// points. The default, 1/51 200 s, is one Taylor step (order 12) within h·|λ| ≤ 1.35 for the
     /// fastest eigenvalue (the highest mode at the largest stiffness); the Taylor integrator
     /// splits a step into equal substeps when the model is faster or the pinion would rotate
     /// beyond its stiffness cell. Convergence figures: `examples/bench_dynamics.rs` and the
@@ -257,7 +257,7 @@ pub struct DynamicsParams {
 /// How the internal steps are integrated.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Integrator {
-    /// Taylor series of order 14 on polynomial cells of the stiffness (the default): exact
+    /// Taylor series of order 12 on polynomial cells of the stiffness (the default): exact
     /// splits at tooth entry/exit by Newton's method on the series; Runge–Kutta next to pit
     /// edges (square-root edges that no polynomial follows), when the teeth may separate,
     /// and on a stiffness that does not repeat every revolution.
@@ -419,7 +419,8 @@ pub enum DynamicsError {
     /// not positive, a grid point far behind the time): a corrupt snapshot was restored. The
     /// step is refused before any work.
     #[error(
-        "the model's clock is corrupt (t = {time} s, residual {residual} s, grid point at          {grid_time} s, grid step {grid_step} s); restore a valid state or initialize"
+        "the model's clock is corrupt (t = {time} s, residual {residual} s, grid point at \
+         {grid_time} s, grid step {grid_step} s); restore a valid state or initialize"
     )]
     InvalidClock {
         /// Time, s.
@@ -826,9 +827,9 @@ const MAX_TAYLOR_STEPS_PER_STEP: f64 = 64.0;
 const MAX_TAYLOR_PIECES: f64 = 4096.0;
 
 /// Rotation of a Runge–Kutta step in a rough cell, rad: half the narrowest cell. Against a
-/// Butcher6 reference at a 64× shorter step the largest error of the default run is the same
-/// (1.9·10⁻⁸ of v1) as with steps of an eighth of a 4× wider rough cell, at a quarter of the
-/// Runge–Kutta steps.
+/// Butcher6 reference at a 64× shorter step (`examples/bench_dynamics.rs`) the largest error
+/// of the default run is the same (1.9·10⁻⁸ of v1) as with steps of an eighth of a 4× wider
+/// rough cell, at a quarter of the Runge–Kutta steps.
 const ROUGH_STEP_ANGLE: f64 = cells::MIN_CELL_WIDTH / 2.0;
 
 /// Result of one attempted substep.
@@ -1290,10 +1291,8 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 work.stats.taylor_steps += 1;
                 Integration::Done
             } else {
-                // The step is integrated in pieces, in the pending slot as scratch.
                 pending_steps = None;
-                let mut slot = self.pending.borrow_mut();
-                self.integrate_interval(&mut cursor, step, &mut work, &mut slot.series)
+                self.integrate_interval_in_slot(&mut cursor, step, &mut work)
             };
             if result != Integration::Done {
                 return result;
@@ -1328,14 +1327,8 @@ impl<S: MeshStiffness> GearDynamics<S> {
             };
             if !evaluated {
                 pending_steps = None;
-                let mut slot = self.pending.borrow_mut();
-                let result = self.integrate_interval(
-                    &mut cursor,
-                    target - t_grid,
-                    &mut work,
-                    &mut slot.series,
-                );
-                drop(slot);
+                let result =
+                    self.integrate_interval_in_slot(&mut cursor, target - t_grid, &mut work);
                 if result != Integration::Done {
                     self.pending.get_mut().steps = pending_steps;
                     return result;
@@ -1352,6 +1345,18 @@ impl<S: MeshStiffness> GearDynamics<S> {
         self.segment = cursor.segment;
         self.window = cursor.window;
         Integration::Done
+    }
+
+    /// [`integrate_interval`](Self::integrate_interval) with the pending slot as the scratch
+    /// for its series (the caller has given up the pending series).
+    fn integrate_interval_in_slot(
+        &self,
+        cursor: &mut Cursor,
+        len: f64,
+        work: &mut Work,
+    ) -> Integration {
+        let mut slot = self.pending.borrow_mut();
+        self.integrate_interval(cursor, len, work, &mut slot.series)
     }
 
     /// Computes into `series` the Taylor series over the whole internal step from the grid
@@ -1381,7 +1386,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
     }
 
     /// The local stiffness polynomial for a Taylor step from `x` in `window`, and the longest
-    /// step it and the model's fastest rate allow; `None` if a Taylor step is not possible
+    /// step it and the model's fastest rate allow; the reason if a Taylor step is not possible
     /// there (Runge–Kutta integrator, no cells, a rough cell).
     #[inline]
     fn taylor_local(&self, x: &State, window: &Window) -> Result<(cells::Local, f64), Taylor> {
@@ -1461,7 +1466,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
 
     /// One Taylor step of at most `remaining` seconds (the remaining time split into equal
     /// steps no longer than allowed), ending early on a segment end or kink that it crosses;
-    /// returns the time taken, or `None` (nothing changed but `series`, the scratch for the
+    /// returns the time taken, or why not (nothing changed but `series`, the scratch for the
     /// step's series) where a Runge–Kutta step must be taken instead.
     fn taylor_substep(
         &self,
@@ -2183,10 +2188,8 @@ mod taylor_tests {
             rk_substeps: 16,
             ..DynamicsParams::default()
         };
-        let mut d = GearDynamics::new(pair, s, 4.2e8, params)
-            .unwrap()
-            .with_smoothness_breaks(breaks)
-            .unwrap();
+        let mut d =
+            GearDynamics::new_with_smoothness_breaks(pair, s, 4.2e8, params, breaks).unwrap();
         let t1 = 20.0;
         let t2 = -t1 * pair.gear().base_radius() / pair.pinion().base_radius();
         d.initialize(0.1, 2.0 * std::f64::consts::PI * 30.0, t1, t2)

@@ -158,6 +158,7 @@ fn a_corrupt_clock_in_a_snapshot_is_refused_before_any_work() {
             matches!(err, DynamicsError::InvalidClock { .. }),
             "{what}: {err}"
         );
+        assert!(!err.to_string().contains("  "), "{err}");
         // Refused before any work, and nothing changed.
         assert_eq!(d.stats(), stats, "{what}");
         assert_eq!(

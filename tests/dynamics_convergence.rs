@@ -96,7 +96,7 @@ fn halving_the_internal_step_cuts_the_error_at_least_tenfold_on_the_pitted_tvms(
     // At the defaults the Taylor error (1.5e-8) is within a few times of the rounding floor
     // of the unreduced angles (~3e-9 over this run), where no halving can show an order; so
     // its order is shown at twice the internal step with Taylor steps as long (h·|λ| = 2.7,
-    // error ~1e-5), and its default error must stay far below the Runge–Kutta methods'.
+    // error ~8e-5), and its default error must stay far below the Runge–Kutta methods'.
     let defaults = DynamicsParams::default();
     let configs = [
         DynamicsParams {

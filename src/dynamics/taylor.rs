@@ -384,18 +384,22 @@ mod tests {
     use super::super::taylor_tests::severe_table;
     use super::super::{DynamicsParams, GearDynamics, STEEL_DENSITY, pit_edge_angles, split};
     use super::*;
+    use crate::geometry::{GearPair, GearPairParams};
     use crate::sensor::SensorParams;
     use crate::tvms::{ConstantStiffness, MeshStiffness};
 
-    fn model<S: MeshStiffness + Clone>(stiffness: S, sensor: SensorParams) -> GearDynamics<S> {
-        let (pair, table) = severe_table();
+    fn model<S: MeshStiffness + Clone>(
+        pair: &GearPair,
+        stiffness: S,
+        breaks: &[f64],
+        sensor: SensorParams,
+    ) -> GearDynamics<S> {
         let params = DynamicsParams {
             sensor,
-            ..DynamicsParams::from_geometry(&pair, STEEL_DENSITY)
+            ..DynamicsParams::from_geometry(pair, STEEL_DENSITY)
         };
-        let breaks = pit_edge_angles(&table);
         let mut d =
-            GearDynamics::new_with_smoothness_breaks(&pair, stiffness, 4.2e8, params, &breaks)
+            GearDynamics::new_with_smoothness_breaks(pair, stiffness, 4.2e8, params, breaks)
                 .unwrap();
         let t1 = 20.0;
         let t2 = -t1 * pair.gear().base_radius() / pair.pinion().base_radius();
@@ -415,7 +419,8 @@ mod tests {
             stiffness: 3.7e8,
             pairs_in_contact: 1,
         };
-        let mut d = model(k, SensorParams::default());
+        let pair = GearPair::new(GearPairParams::default()).unwrap();
+        let mut d = model(&pair, k, &[], SensorParams::default());
         let mut st = d.state();
         st.pinion_v_y += 1e-3;
         st.gear_v_y -= 2e-4;
@@ -457,9 +462,12 @@ mod tests {
     /// A lower-order filter leaves its unused sections exactly at rest through Taylor steps.
     #[test]
     fn unused_filter_sections_stay_at_rest() {
-        let (_, table) = severe_table();
+        let (pair, table) = severe_table();
+        let breaks = pit_edge_angles(&table);
         let mut d = model(
+            &pair,
             table,
+            &breaks,
             SensorParams {
                 order: 4,
                 ..SensorParams::default()
