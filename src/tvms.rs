@@ -297,6 +297,10 @@ impl PairTable {
 
     #[inline]
     fn eval(&self, tau: f64) -> f64 {
+        // A healthy tooth's table is one piece: no bucket to look up.
+        if let [piece] = self.pieces.as_slice() {
+            return piece.eval(tau);
+        }
         let last = self.pieces.len() - 1;
         let b =
             (((tau - self.start) * self.bucket_scale) as u32 as usize).min(self.buckets.len() - 1);
