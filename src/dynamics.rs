@@ -23,9 +23,10 @@
 //!
 //! * **Taylor series.** Between tooth entry/exit angles and pit edges the stiffness is smooth,
 //!   and the model is linear in the state except through k(θ1). `dynamics/cells.rs` tabulates k as
-//!   polynomials of degree 7 on cells of at most 8·10⁻³ rad (fitted to the table to 10⁻⁹ over
+//!   polynomials of degree 7 on cells of at most 8·10⁻³ rad (fitted to the table to 10⁻⁸ over
 //!   each cell's reach), so the Taylor coefficients of the solution (order 12, `dynamics/taylor.rs`)
-//!   follow from a recurrence; the accelerometer filter is part of the series. A step is as
+//!   follow from a recurrence. The accelerometer filter, driven by ÿ1, follows from the
+//!   mechanics' series; over a whole internal step it is a precomputed linear map. A step is as
 //!   long as the internal step unless the fastest eigenvalue ([`DynamicsParams::taylor_h_omega`])
 //!   or the cell's reach asks for equal shorter ones.
 //! * **Breakpoints.** The stiffness jumps at every tooth entry/exit, and θ1 is a state, so each
@@ -72,10 +73,11 @@ use crate::geometry::GearPair;
 use crate::sensor::{ButterworthLowPass, MAX_FILTER_ORDER, SensorError, SensorParams};
 use crate::tvms::{ContactSegment, MeshStiffness, MeshStiffnessTable};
 use cells::StiffnessCells;
+use pair::Pair;
 use std::cell::RefCell;
 use std::f64::consts::TAU;
 use std::sync::Arc;
-use taylor::Series;
+use taylor::{FilterSeries, FilterStepMap, Series};
 use thiserror::Error;
 
 /// Mechanical state count (θ1, ω1, θ2, ω2, y1, v1, y2, v2).
@@ -647,6 +649,18 @@ fn grid_snap(target: f64) -> f64 {
     4.0 * f64::EPSILON * target.abs()
 }
 
+/// Whether every entry of `x` is finite: x·0 is 0 for a finite x and NaN for ±∞ or NaN, and
+/// a sum with a NaN is NaN. Summed in two lanes, this check of every grid step costs a fifth
+/// of testing the entries one by one.
+#[inline(always)]
+fn all_finite(x: &State) -> bool {
+    let mut acc = Pair::ZERO;
+    for c in x.chunks_exact(2) {
+        acc = acc + Pair::new(c[0], c[1]) * 0.0;
+    }
+    acc.lo() + acc.hi() == 0.0
+}
+
 /// Whether the work since `before` (plus `trials` substeps) exceeds the per-advance budget.
 fn over_budget(stats: &IntegratorStats, before: &IntegratorStats, trials: u64) -> bool {
     trials + (stats.event_iterations - before.event_iterations) > MAX_STEPS_PER_ADVANCE
@@ -701,6 +715,8 @@ pub struct GearDynamics<S: MeshStiffness> {
     coef: Coefficients,
     /// The same, as the Taylor recurrence uses them.
     recurrence: taylor::Recurrence,
+    /// The filter's Taylor step over one internal step ([`DynamicsParams::max_step`]).
+    taylor_filter_map: FilterStepMap,
     /// sqrt(k̄·m_e), N·s/m: c_m = 2ζ times it.
     mesh_damping_scale: f64,
     pinion_torque: f64,
@@ -711,8 +727,10 @@ pub struct GearDynamics<S: MeshStiffness> {
     /// The committed internal step grid.
     grid: Grid,
     /// The Taylor series of the first step from the grid point, once computed: a partial
-    /// step to a communication point evaluates it, and the commit of the grid step sums it.
-    /// Derived data (a function of the grid state), so not part of the snapshot.
+    /// step to a communication point evaluates it, and the commit of the grid step sums it
+    /// (every whole grid step is computed here, and is scratch for the rest), with the cell
+    /// it started in. Derived data (a function of the grid state), so not part of the
+    /// snapshot.
     pending: RefCell<Box<PendingStep>>,
     /// Communication time, s.
     time: f64,
@@ -757,6 +775,8 @@ fn series_fits(series: &Series, local: &cells::Local) -> Option<f64> {
 struct PendingStep {
     steps: Option<u64>,
     series: Series,
+    /// The cell of the last whole step's start (see [`StiffnessCells::local`]).
+    cell_hint: usize,
 }
 
 /// The committed part of the integration: a state on the internal step grid.
@@ -825,6 +845,10 @@ const MAX_TAYLOR_STEPS_PER_STEP: f64 = 64.0;
 /// Most Taylor steps the rest of an internal step may be split into: next to a pit edge,
 /// where the cells are narrowest, about 800 at 30 Hz.
 const MAX_TAYLOR_PIECES: f64 = 4096.0;
+
+/// Share of a cell's remaining reach a Taylor step may plan to rotate through: the rest is
+/// kept for the change of ω1 within the step.
+const ROOM_SHARE: f64 = 0.9;
 
 /// Rotation of a Runge–Kutta step in a rough cell, rad: half the narrowest cell. Against a
 /// Butcher6 reference at a 64× shorter step (`examples/bench_dynamics.rs`) the largest error
@@ -900,6 +924,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
             end: segment.end,
         };
         let rk_step = params.max_step / f64::from(params.rk_substeps);
+        let recurrence = taylor::Recurrence::new(&coef, &filter);
         let mut dynamics = Self {
             stiffness,
             geometry,
@@ -912,8 +937,10 @@ impl<S: MeshStiffness> GearDynamics<S> {
             pending: RefCell::new(Box::new(PendingStep {
                 steps: None,
                 series: Series::zeroed(),
+                cell_hint: 0,
             })),
-            recurrence: taylor::Recurrence::new(&coef, &filter),
+            recurrence,
+            taylor_filter_map: FilterStepMap::new(&recurrence, params.max_step),
             coef,
             mesh_damping_scale,
             pinion_torque: 0.0,
@@ -1283,21 +1310,34 @@ impl<S: MeshStiffness> GearDynamics<S> {
             if t_next - target > snap {
                 break;
             }
-            let mut cursor = Cursor::at(&grid);
-            let result = if pending_steps == Some(grid.steps) {
-                let (xm, xf) = split_mut(&mut cursor.x);
-                self.pending.get_mut().series.end(xm, xf);
+            // Most grid steps are one Taylor step: its series goes to the pending slot (where
+            // a partial step may have put it already) and is summed there, in place.
+            if pending_steps != Some(grid.steps) {
+                let slot = &mut *self.pending.borrow_mut();
+                pending_steps = self
+                    .whole_step_series(&grid, (&mut slot.series, &mut slot.cell_hint))
+                    .then_some(grid.steps);
+            }
+            if pending_steps == Some(grid.steps) {
+                let (xm, xf) = split_mut(&mut grid.x);
+                let series = &self.pending.get_mut().series;
+                series.end(xm);
+                self.taylor_filter_map
+                    .step_end(&self.recurrence, series, xf);
                 work.stats.substeps += 1;
                 work.stats.taylor_steps += 1;
-                Integration::Done
-            } else {
-                pending_steps = None;
-                self.integrate_interval_in_slot(&mut cursor, step, &mut work)
-            };
+                if !all_finite(&grid.x) {
+                    return Integration::NonFinite;
+                }
+                grid.steps += 1;
+                continue;
+            }
+            let mut cursor = Cursor::at(&grid);
+            let result = self.integrate_interval_in_slot(&mut cursor, step, &mut work);
             if result != Integration::Done {
                 return result;
             }
-            if !cursor.x.iter().all(|v| v.is_finite()) {
+            if !all_finite(&cursor.x) {
                 return Integration::NonFinite;
             }
             (grid.x, grid.segment, grid.window) = (cursor.x, cursor.segment, cursor.window);
@@ -1309,8 +1349,8 @@ impl<S: MeshStiffness> GearDynamics<S> {
         if target - t_grid > snap {
             let fraction = (target - t_grid) / step;
             let reuse = pending_steps == Some(grid.steps) || {
-                let mut slot = self.pending.borrow_mut();
-                let found = self.whole_step_series(&grid, &mut slot.series);
+                let slot = &mut *self.pending.borrow_mut();
+                let found = self.whole_step_series(&grid, (&mut slot.series, &mut slot.cell_hint));
                 pending_steps = found.then_some(grid.steps);
                 found
             };
@@ -1321,7 +1361,8 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 let inside = grid.window.contains(slot.series.theta1_at(fraction).0);
                 if inside {
                     let (xm, xf) = split_mut(&mut cursor.x);
-                    slot.series.at(fraction, xm, xf);
+                    slot.series.at(fraction, xm);
+                    self.filter_at(&slot.series, fraction, xf);
                 }
                 inside
             };
@@ -1336,7 +1377,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
             }
         }
         self.pending.get_mut().steps = pending_steps;
-        if !cursor.x.iter().all(|v| v.is_finite()) {
+        if !all_finite(&cursor.x) {
             return Integration::NonFinite;
         }
         self.grid = grid;
@@ -1362,11 +1403,14 @@ impl<S: MeshStiffness> GearDynamics<S> {
     /// Computes into `series` the Taylor series over the whole internal step from the grid
     /// point; returns whether one Taylor step may take that step (a smooth cell, no
     /// separation, within the cell's reach and the window).
-    fn whole_step_series(&self, grid: &Grid, series: &mut Series) -> bool {
-        let Ok((local, longest)) = self.taylor_local(&grid.x, &grid.window) else {
+    fn whole_step_series(&self, grid: &Grid, (series, hint): (&mut Series, &mut usize)) -> bool {
+        let Ok((local, room)) = self.taylor_local(&grid.x, &grid.window, hint) else {
             return false;
         };
-        if grid.step > longest {
+        // `taylor_substep`'s test `step <= longest`, without the division.
+        let fits = grid.step <= self.taylor_max_step
+            && grid.step * grid.x[OMEGA1].abs() <= ROOM_SHARE * room;
+        if !fits {
             return false;
         }
         self.series_into(series, &grid.x, grid.step, &local.stiffness);
@@ -1375,36 +1419,44 @@ impl<S: MeshStiffness> GearDynamics<S> {
 
     #[inline(always)]
     fn series_into(&self, series: &mut Series, x: &State, h: f64, k: &taylor::LocalStiffness) {
-        let (xm, xf) = split(x);
         series.compute(
             &self.recurrence,
             (self.pinion_torque, self.gear_torque),
-            (xm, xf),
+            split(x).0,
             h,
             k,
         )
     }
 
-    /// The local stiffness polynomial for a Taylor step from `x` in `window`, and the longest
-    /// step it and the model's fastest rate allow; the reason if a Taylor step is not possible
-    /// there (Runge–Kutta integrator, no cells, a rough cell).
+    /// The filter state at fraction `s` of `series`' step from `z`, in place.
+    fn filter_at(&self, series: &Series, s: f64, z: &mut FilterState) {
+        FilterSeries::new(&self.recurrence, series.accel(), z, series.step()).at(s, z);
+    }
+
+    /// The local stiffness polynomial for a Taylor step from `x` in `window` (the cell
+    /// looked up from `hint`, see [`StiffnessCells::local`]), and the room (rad) its reach
+    /// leaves in the direction of rotation; the reason if a Taylor step is not possible there
+    /// (Runge–Kutta integrator, no cells, a rough cell, no room).
     #[inline]
-    fn taylor_local(&self, x: &State, window: &Window) -> Result<(cells::Local, f64), Taylor> {
+    fn taylor_local(
+        &self,
+        x: &State,
+        window: &Window,
+        hint: &mut usize,
+    ) -> Result<(cells::Local, f64), Taylor> {
         let cells = self.cells.as_ref().ok_or(Taylor::NotHere)?;
         if self.taylor_max_step <= 0.0 {
             return Err(Taylor::NotHere);
         }
         let (theta, omega) = (x[THETA1], x[OMEGA1]);
-        let local = cells.local(theta, window).ok_or(Taylor::Rough)?;
+        let local = cells.local(theta, window, hint).ok_or(Taylor::Rough)?;
         let room = if omega >= 0.0 {
             local.reach_hi - theta
         } else {
             theta - local.reach_lo
         };
-        // 10 % of the room is kept for the change of ω1 within the step.
-        let longest = (0.9 * room / omega.abs()).min(self.taylor_max_step);
-        if longest > 0.0 {
-            Ok((local, longest))
+        if room > 0.0 {
+            Ok((local, room))
         } else {
             Err(Taylor::NotHere)
         }
@@ -1475,10 +1527,11 @@ impl<S: MeshStiffness> GearDynamics<S> {
         stats: &mut IntegratorStats,
         series: &mut Series,
     ) -> Taylor {
-        let (local, longest) = match self.taylor_local(&cursor.x, &cursor.window) {
+        let (local, room) = match self.taylor_local(&cursor.x, &cursor.window, &mut 0) {
             Ok(found) => found,
             Err(why) => return why,
         };
+        let longest = (ROOM_SHARE * room / cursor.x[OMEGA1].abs()).min(self.taylor_max_step);
         let h = if remaining <= longest {
             remaining
         } else {
@@ -1498,7 +1551,9 @@ impl<S: MeshStiffness> GearDynamics<S> {
         let window = cursor.window;
         let (xm, xf) = split_mut(&mut cursor.x);
         if window.contains(theta_end) {
-            series.end(xm, xf);
+            series.end(xm);
+            self.taylor_filter_map
+                .step_end(&self.recurrence, series, xf);
             stats.substeps += 1;
             stats.taylor_steps += 1;
             return Taylor::Taken(h);
@@ -1522,7 +1577,8 @@ impl<S: MeshStiffness> GearDynamics<S> {
             // Only a θ1 that hardly moves does this (ω1 ≈ 0 at the edge); Runge–Kutta copes.
             return Taylor::NotHere;
         }
-        series.at(s, xm, xf);
+        series.at(s, xm);
+        self.filter_at(series, s, xf);
         cursor.x[THETA1] = target;
         (cursor.segment, cursor.window) = self.locate(target, forward);
         stats.substeps += 1;
@@ -2088,6 +2144,27 @@ mod tests {
         // Plain summation drifts by far more than the snap tolerance.
         let drift = (plain - 1e6 * h).abs();
         assert!(drift > 100.0 * grid_snap(time), "{drift:e}");
+    }
+
+    /// Every non-finite entry, anywhere, is caught; finite states pass, signed zeros and
+    /// the largest values included.
+    #[test]
+    fn all_finite_catches_every_non_finite_entry() {
+        let finite: State = std::array::from_fn(|i| match i {
+            0 => -0.0,
+            1 => f64::MAX,
+            2 => -f64::MAX,
+            3 => f64::MIN_POSITIVE,
+            _ => i as f64 - 7.5,
+        });
+        assert!(all_finite(&finite));
+        for i in 0..STATE_LEN {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut x = finite;
+                x[i] = bad;
+                assert!(!all_finite(&x), "entry {i} = {bad}");
+            }
+        }
     }
 
     #[test]

@@ -12,7 +12,7 @@
 //! integrator uses Runge–Kutta there.
 //!
 //! The table itself is a cubic spline with knots every 0.25° of pinion angle; the cells
-//! smooth over its knots (C² joins) to within the fit tolerance, far below the spline's own
+//! smooth over its knots (C² joins) to within the fit tolerance, below the spline's own
 //! error against the direct potential-energy computation (6·10⁻⁸).
 
 use super::Window;
@@ -25,8 +25,13 @@ const D: usize = STIFFNESS_DEGREE;
 pub(super) const MAX_CELL_WIDTH: f64 = 8e-3;
 /// Narrowest cell, rad; one that still fails the fit is rough.
 pub(super) const MIN_CELL_WIDTH: f64 = 5e-6;
-/// Largest fit error accepted, relative to the stiffness.
-pub(super) const FIT_TOLERANCE: f64 = 1e-9;
+/// Largest fit error accepted, relative to the stiffness: a sixth of the table's own error
+/// against the direct potential-energy computation (6·10⁻⁸). Against a Butcher6 reference on
+/// the table itself at a 64× shorter step (`examples/bench_dynamics.rs`) the default run's
+/// largest error is the same at this tolerance as at 10⁻⁹ (1.9·10⁻⁸ of ẏ1), with 3 % fewer
+/// steps: the cells of the pitted tooth, whose clustered spline knots limit the fit, are
+/// wider. At 3·10⁻⁸ that error grows to 2.9·10⁻⁸.
+pub(super) const FIT_TOLERANCE: f64 = 1e-8;
 
 #[derive(Clone, Copy, Debug)]
 struct Cell {
@@ -134,21 +139,28 @@ impl StiffnessCells {
     }
 
     /// The local polynomial for a step from `theta` inside `window`, or `None` on a rough
-    /// cell.
+    /// cell. `hint` is where to look first, and is set to the cell found: successive steps
+    /// stay in one cell or move to the next, and checking those spares the bucket's
+    /// dependent loads (any hint gives the same cell).
     #[inline]
-    pub(super) fn local(&self, theta: f64, window: &Window) -> Option<Local> {
+    pub(super) fn local(&self, theta: f64, window: &Window, hint: &mut usize) -> Option<Local> {
         let mut rev = crate::tvms::floor(theta / TAU);
         let mut r = theta - rev * TAU;
         if r >= TAU {
             r -= TAU;
             rev += 1.0;
         }
-        let b = ((r * self.bucket_scale) as usize).min(self.buckets.len() - 1);
-        let mut i = self.buckets[b] as usize;
+        let holds = |i: usize| self.cells.get(i).is_some_and(|c| r >= c.lo && r < c.hi);
+        let next = hint.saturating_add(1);
+        let i = if holds(*hint) {
+            *hint
+        } else if holds(next) {
+            next
+        } else {
+            self.find(r)
+        };
+        *hint = i;
         let last = self.cells.len() - 1;
-        while i < last && r >= self.cells[i].hi {
-            i += 1;
-        }
         // The reduction can put θ a few ulp into the neighbour across a window boundary: the
         // cell must lie in the window of the step (cells are far wider than the slack).
         let offset = rev * TAU;
@@ -187,6 +199,19 @@ impl StiffnessCells {
             reach_lo: offset + cell.reach_lo,
             reach_hi: offset + cell.reach_hi,
         })
+    }
+}
+
+impl StiffnessCells {
+    /// The cell holding the reduced angle `r` ∈ [0, 2π) (cells tile the revolution).
+    fn find(&self, r: f64) -> usize {
+        let b = ((r * self.bucket_scale) as usize).min(self.buckets.len() - 1);
+        let mut i = self.buckets[b] as usize;
+        let last = self.cells.len() - 1;
+        while i < last && r >= self.cells[i].hi {
+            i += 1;
+        }
+        i
     }
 }
 
@@ -317,7 +342,7 @@ mod tests {
                 end: window.end,
             };
             // From the cell's start, across its reach.
-            let local = cells.local(c.lo, &window).expect("a smooth cell");
+            let local = cells.local(c.lo, &window, &mut 0).expect("a smooth cell");
             for j in 0..=16 {
                 let theta = c.lo + (local.reach_hi - c.lo) * j as f64 / 16.0;
                 let xi = (theta - c.lo) * local.stiffness.inv_radius;
@@ -337,6 +362,47 @@ mod tests {
         );
         assert!(worst < 2.0 * FIT_TOLERANCE, "{worst:e}");
         assert!(rough <= 12 * kinks.len(), "{rough} rough cells");
+    }
+
+    /// Whatever the hint, the lookup finds the same cell (and sets the hint to it): the one
+    /// the buckets give.
+    #[test]
+    fn any_hint_gives_the_same_cell() {
+        let (_, table) = crate::dynamics::taylor_tests::severe_table();
+        let kinks = crate::dynamics::pit_edge_angles(&table);
+        let cells = StiffnessCells::build(&table, &kinks);
+        let n = cells.cells.len();
+        for k in 0..4000 {
+            // Two revolutions, unreduced, so the reduction is exercised too.
+            let theta = 2.0 * TAU * (k as f64 + 0.37) / 4000.0;
+            let segment = table.segment_at(theta);
+            let window = Window {
+                start: segment.start,
+                end: segment.end,
+            };
+            let mut from_buckets = usize::MAX;
+            let reference = cells.local(theta, &window, &mut from_buckets);
+            for start in [
+                0,
+                n / 2,
+                n - 1,
+                from_buckets,
+                from_buckets.saturating_sub(1),
+                n + 5,
+            ] {
+                let mut hint = start;
+                let found = cells.local(theta, &window, &mut hint);
+                assert_eq!(hint, from_buckets, "θ = {theta}, hint {start}");
+                match (&reference, &found) {
+                    (Some(a), Some(b)) => {
+                        assert_eq!(a.stiffness.coefficients, b.stiffness.coefficients);
+                        assert_eq!((a.reach_lo, a.reach_hi), (b.reach_lo, b.reach_hi));
+                    }
+                    (None, None) => {}
+                    _ => panic!("θ = {theta}: smooth with one hint, rough with another"),
+                }
+            }
+        }
     }
 
     #[test]

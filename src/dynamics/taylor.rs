@@ -13,6 +13,12 @@
 //!
 //! Coefficients are scaled by the step: `X[n] = x⁽ⁿ⁾(0)·hⁿ/n!`, so the state at a fraction
 //! s of the step is Σ X[n]·sⁿ and the end state is the plain sum.
+//!
+//! The filter is driven by ÿ1 and does not act back, so its series follows from the
+//! mechanics' ([`FilterSeries`]). Over a whole internal step, the length of nearly every
+//! Taylor step, it is applied as a precomputed linear map of its start state and ÿ1's
+//! coefficients instead ([`FilterStepMap`]): the same formula to rounding, at a third of the
+//! cost.
 
 use super::pair::Pair;
 use super::{Coefficients, FilterState, Mech, OMEGA1, OMEGA2, THETA1, THETA2, V1, V2, Y1, Y2};
@@ -41,41 +47,49 @@ const INV_ORDER: [f64; ORDER] = {
     t
 };
 
-/// One order of the series: the mechanics as (pinion, gear) pairs and the filter's four
-/// second-order sections as pairs of sections.
+/// One order of the mechanics' series, as (pinion, gear) pairs: (θ1, θ2), (ω1, ω2), (y1, y2),
+/// (v1, v2).
 type Row = [Pair; ROW];
-const ROW: usize = 8;
-/// Row entries: (θ1, θ2), (ω1, ω2), (y1, y2), (v1, v2), then the sections' outputs p and
-/// rates ṗ, sections (0, 1) and (2, 3).
+const ROW: usize = 4;
 const THETA: usize = 0;
 const OMEGA: usize = 1;
 const Y: usize = 2;
 const V: usize = 3;
-const P: usize = 4;
-const Q: usize = 6;
 
-fn row_from(x: &Mech, z: &FilterState) -> Row {
-    let section = |k: usize| (z[2 * k], z[2 * k + 1]);
-    let ((p0, q0), (p1, q1), (p2, q2), (p3, q3)) = (section(0), section(1), section(2), section(3));
+/// One order of the filter's series: the sections' outputs p and rates ṗ as pairs of
+/// sections, (p0, p1), (p2, p3), (ṗ0, ṗ1), (ṗ2, ṗ3).
+type FilterRow = [Pair; 4];
+const P: usize = 0;
+const Q: usize = 2;
+
+fn row_from(x: &Mech) -> Row {
     [
         Pair::new(x[THETA1], x[THETA2]),
         Pair::new(x[OMEGA1], x[OMEGA2]),
         Pair::new(x[Y1], x[Y2]),
         Pair::new(x[V1], x[V2]),
-        Pair::new(p0, p1),
-        Pair::new(p2, p3),
-        Pair::new(q0, q1),
-        Pair::new(q2, q3),
     ]
 }
 
-fn row_into(row: &Row, x: &mut Mech, z: &mut FilterState) {
+fn row_into(row: &Row, x: &mut Mech) {
     for (i, pair) in [(THETA1, THETA), (OMEGA1, OMEGA), (Y1, Y), (V1, V)] {
         x[i] = row[pair].lo();
     }
     for (i, pair) in [(THETA2, THETA), (OMEGA2, OMEGA), (Y2, Y), (V2, V)] {
         x[i] = row[pair].hi();
     }
+}
+
+fn filter_row_from(z: &FilterState) -> FilterRow {
+    [
+        Pair::new(z[0], z[2]),
+        Pair::new(z[4], z[6]),
+        Pair::new(z[1], z[3]),
+        Pair::new(z[5], z[7]),
+    ]
+}
+
+fn filter_row_into(row: &FilterRow, z: &mut FilterState) {
     for k in 0..MAX_FILTER_ORDER / 4 {
         z[4 * k] = row[P + k].lo();
         z[4 * k + 1] = row[Q + k].lo();
@@ -131,10 +145,16 @@ impl Recurrence {
     }
 }
 
-/// Scaled Taylor coefficients of one step.
+/// Scaled Taylor coefficients of the mechanics over one step, with the accelerometer's input.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Series {
     rows: [Row; ORDER + 1],
+    /// ÿ1 over the step as Σ accel[n]·sⁿ (s the fraction of the step), m/s²: the input of the
+    /// accelerometer filter, whose own series ([`FilterSeries`]) or map ([`FilterStepMap`])
+    /// follows from it.
+    accel: [f64; ORDER],
+    /// The step length, s.
+    step: f64,
     /// A lower bound of δ over the step: while it is positive the teeth stay in contact and
     /// the force law F = k·δ + c·δ̇ the series used holds throughout.
     pub(super) delta_lower_bound: f64,
@@ -145,47 +165,47 @@ impl Series {
     pub(super) fn zeroed() -> Self {
         Self {
             rows: [[Pair::ZERO; ROW]; ORDER + 1],
+            accel: [0.0; ORDER],
+            step: 0.0,
             delta_lower_bound: 0.0,
         }
     }
 
-    /// The series of the step of length `h` from `x` (mechanics) and `z` (filter) under the
-    /// torques `(t1, t2)`, in place (every entry is overwritten).
+    /// The series of the step of length `h` from the mechanical state `x` under the torques
+    /// `(t1, t2)`, in place (every entry is overwritten).
     #[inline(always)]
     pub(super) fn compute(
         &mut self,
         rec: &Recurrence,
         torques: (f64, f64),
-        (x, z): (&Mech, &FilterState),
+        x: &Mech,
         h: f64,
         k: &LocalStiffness,
     ) {
-        self.delta_lower_bound = series(rec, torques, (x, z), h, k, self);
+        self.step = h;
+        self.delta_lower_bound = series(rec, torques, x, h, k, self);
     }
 
-    /// Mechanical and filter state at the end of the step.
+    /// The step length, s.
+    pub(super) fn step(&self) -> f64 {
+        self.step
+    }
+
+    /// ÿ1's coefficients over the step (see the field).
+    pub(super) fn accel(&self) -> &[f64; ORDER] {
+        &self.accel
+    }
+
+    /// Mechanical state at the end of the step.
     #[inline(always)]
-    pub(super) fn end(&self, x: &mut Mech, z: &mut FilterState) {
-        // Highest orders first: the small terms are added before the large ones.
-        let mut acc = self.rows[ORDER];
-        for row in self.rows[..ORDER].iter().rev() {
-            for (a, r) in acc.iter_mut().zip(row) {
-                *a = *a + *r;
-            }
-        }
-        row_into(&acc, x, z);
+    pub(super) fn end(&self, x: &mut Mech) {
+        row_into(&sum_rows(&self.rows), x);
     }
 
-    /// Mechanical and filter state at fraction `s` ∈ [0, 1] of the step.
+    /// Mechanical state at fraction `s` ∈ [0, 1] of the step.
     #[inline]
-    pub(super) fn at(&self, s: f64, x: &mut Mech, z: &mut FilterState) {
-        let mut acc = self.rows[ORDER];
-        for row in self.rows[..ORDER].iter().rev() {
-            for (a, r) in acc.iter_mut().zip(row) {
-                *a = *a * s + *r;
-            }
-        }
-        row_into(&acc, x, z);
+    pub(super) fn at(&self, s: f64, x: &mut Mech) {
+        row_into(&horner_rows(&self.rows, s), x);
     }
 
     /// θ1 at the end of the step (the sum [`end`](Self::end) gives, without the rest).
@@ -208,6 +228,152 @@ impl Series {
             value = value * s + self.rows[n][THETA].lo();
         }
         (value, slope)
+    }
+}
+
+/// Σ of the rows, highest orders first (the small terms are added before the large ones).
+#[inline(always)]
+fn sum_rows<const W: usize>(rows: &[[Pair; W]; ORDER + 1]) -> [Pair; W] {
+    let mut acc = rows[ORDER];
+    for row in rows[..ORDER].iter().rev() {
+        for (a, r) in acc.iter_mut().zip(row) {
+            *a = *a + *r;
+        }
+    }
+    acc
+}
+
+/// Σ rows[n]·sⁿ by Horner's rule.
+#[inline(always)]
+fn horner_rows<const W: usize>(rows: &[[Pair; W]; ORDER + 1], s: f64) -> [Pair; W] {
+    let mut acc = rows[ORDER];
+    for row in rows[..ORDER].iter().rev() {
+        for (a, r) in acc.iter_mut().zip(row) {
+            *a = *a * s + *r;
+        }
+    }
+    acc
+}
+
+/// Scaled Taylor coefficients of the accelerometer filter over a step, driven by the ÿ1 of
+/// a mechanics [`Series`] (the filter does not act back on the mechanics).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct FilterSeries {
+    rows: [FilterRow; ORDER + 1],
+}
+
+impl FilterSeries {
+    /// The series of the step of length `h` from the filter state `z` under the input
+    /// Σ accel[n]·sⁿ.
+    #[inline(always)]
+    pub(super) fn new(rec: &Recurrence, accel: &[f64; ORDER], z: &FilterState, h: f64) -> Self {
+        let mut rows = [[Pair::ZERO; 4]; ORDER + 1];
+        rows[0] = filter_row_from(z);
+        for n in 0..ORDER {
+            let row = rows[n];
+            let rp = Pair::splat(h * INV_ORDER[n]);
+            // The sections' inputs: ÿ1 into the first, each section's output into the next.
+            let input = [
+                Pair::new(accel[n], row[P].lo()),
+                Pair::new(row[P].hi(), row[P + 1].lo()),
+            ];
+            for s in 0..2 {
+                let (p, q) = (row[P + s], row[Q + s]);
+                rows[n + 1][P + s] = rp * q;
+                rows[n + 1][Q + s] = rp
+                    * (rec.filter_omega_sq[s] * (input[s] - p) - rec.filter_two_zeta_omega[s] * q);
+            }
+        }
+        Self { rows }
+    }
+
+    /// Filter state at the end of the step.
+    #[inline(always)]
+    pub(super) fn end(&self, z: &mut FilterState) {
+        filter_row_into(&sum_rows(&self.rows), z);
+    }
+
+    /// Filter state at fraction `s` ∈ [0, 1] of the step.
+    #[inline]
+    pub(super) fn at(&self, s: f64, z: &mut FilterState) {
+        filter_row_into(&horner_rows(&self.rows, s), z);
+    }
+}
+
+/// The filter's Taylor step of one fixed length as a linear map of the start state and the
+/// input's coefficients: z ↦ T·z + Σ_n g_n·accel[n]. Built by stepping unit vectors through
+/// [`FilterSeries`], so it is the same formula up to rounding; applying it costs a third of
+/// computing the series, and the whole steps of the grid, nearly all of the Taylor steps,
+/// are of this length.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct FilterStepMap {
+    /// Step length, s; matched bitwise.
+    step: f64,
+    /// Columns of T as (p_k, ṗ_k) pairs per section k. A section feeds only the ones after
+    /// it, so column j has zeros above section j/2.
+    transition: [[Pair; SECTIONS]; MAX_FILTER_ORDER],
+    /// g_n in the same layout.
+    input_gain: [[Pair; SECTIONS]; ORDER],
+}
+
+const SECTIONS: usize = MAX_FILTER_ORDER / 2;
+
+/// The unit vector along axis `j`.
+fn unit<const L: usize>(j: usize) -> [f64; L] {
+    std::array::from_fn(|i| f64::from(u8::from(i == j)))
+}
+
+impl FilterStepMap {
+    pub(super) fn new(rec: &Recurrence, step: f64) -> Self {
+        let as_pairs = |z: &FilterState| std::array::from_fn(|k| Pair::new(z[2 * k], z[2 * k + 1]));
+        let response = |z: &FilterState, accel: &[f64; ORDER]| {
+            let mut end = [0.0; MAX_FILTER_ORDER];
+            FilterSeries::new(rec, accel, z, step).end(&mut end);
+            as_pairs(&end)
+        };
+        Self {
+            step,
+            transition: std::array::from_fn(|j| response(&unit(j), &[0.0; ORDER])),
+            input_gain: std::array::from_fn(|n| response(&[0.0; MAX_FILTER_ORDER], &unit(n))),
+        }
+    }
+
+    /// Whether the map is for steps of length `h`.
+    #[inline(always)]
+    pub(super) fn is_for(&self, h: f64) -> bool {
+        self.step.to_bits() == h.to_bits()
+    }
+
+    /// The filter state at the end of `series`' step from `z`, in place: by the map if the
+    /// step has its length, by the filter's series otherwise.
+    #[inline(always)]
+    pub(super) fn step_end(&self, rec: &Recurrence, series: &Series, z: &mut FilterState) {
+        if self.is_for(series.step()) {
+            self.apply(z, series.accel());
+        } else {
+            FilterSeries::new(rec, series.accel(), z, series.step()).end(z);
+        }
+    }
+
+    /// The filter state after the step from `z` under the input Σ accel[n]·sⁿ, in place.
+    #[inline(always)]
+    pub(super) fn apply(&self, z: &mut FilterState, accel: &[f64; ORDER]) {
+        let mut acc = [Pair::ZERO; SECTIONS];
+        for (n, gain) in self.input_gain.iter().enumerate() {
+            let u = Pair::splat(accel[n]);
+            for (a, g) in acc.iter_mut().zip(gain) {
+                *a = *a + *g * u;
+            }
+        }
+        for (j, column) in self.transition.iter().enumerate() {
+            let zj = Pair::splat(z[j]);
+            for k in j / 2..SECTIONS {
+                acc[k] = acc[k] + column[k] * zj;
+            }
+        }
+        for (k, a) in acc.iter().enumerate() {
+            (z[2 * k], z[2 * k + 1]) = (a.lo(), a.hi());
+        }
     }
 }
 
@@ -252,10 +418,10 @@ struct Orders<'a> {
 impl Orders<'_> {
     /// Coefficients N + 1 of every state from coefficients N.
     #[inline(always)]
-    fn order<const N: usize>(&mut self, rows: &mut [Row; ORDER + 1]) {
+    fn order<const N: usize>(&mut self, out: &mut Series) {
         let (rec, a) = (self.rec, self.a);
         let (q1, q2) = self.q;
-        let row = rows[N];
+        let row = out.rows[N];
         if N >= 3 {
             let e = row[THETA].lo() * self.inv_radius;
             self.epsilon[N] = e;
@@ -286,28 +452,17 @@ impl Orders<'_> {
         } else {
             rec.omega_per_force * force
         };
-        // The sections' inputs: ÿ1 into the first, each section's output into the next.
-        let input = [
-            Pair::new(accel.lo(), row[P].lo()),
-            Pair::new(row[P].hi(), row[P + 1].lo()),
-        ];
+        out.accel[N] = accel.lo();
         let rp = Pair::splat(r);
-        let next = &mut rows[N + 1];
+        let next = &mut out.rows[N + 1];
         next[THETA] = rp * row[OMEGA];
         next[OMEGA] = rp * angular;
         next[Y] = rp * row[V];
         next[V] = rp * accel;
-        for s in 0..2 {
-            let (p, q) = (row[P + s], row[Q + s]);
-            next[P + s] = rp * q;
-            next[Q + s] =
-                rp * (rec.filter_omega_sq[s] * (input[s] - p) - rec.filter_two_zeta_omega[s] * q);
-        }
     }
 }
 
-/// The series of the mechanics and the filter into `out`; returns a lower bound of δ over
-/// the step.
+/// The series of the mechanics into `out`; returns a lower bound of δ over the step.
 ///
 /// k(θ1(t)) is composed in two parts. θ1's rotation over the step is, to 10⁻⁷ of it, the
 /// quadratic q(s) = ξ1·s + ξ2·s² of its start speed and acceleration (ξ = angle·inv_radius);
@@ -317,14 +472,13 @@ impl Orders<'_> {
 ///
 /// The mesh force needs δ and δ̇, which have a recurrence of their own (δ̈ is a combination
 /// of F and the bearing terms): carrying them keeps the chain from one order's force to the
-/// next at three operations, and the states' coefficients and the filter's, which nothing
-/// on that chain waits for, are computed alongside, pinion and gear (and pairs of filter
-/// sections) in the two lanes of one instruction.
+/// next at three operations, and the states' coefficients, which nothing on that chain waits
+/// for, are computed alongside, pinion and gear in the two lanes of one instruction.
 #[inline(always)]
 fn series(
     rec: &Recurrence,
     (t1, t2): (f64, f64),
-    (x, z): (&Mech, &FilterState),
+    x: &Mech,
     h: f64,
     k: &LocalStiffness,
     out: &mut Series,
@@ -366,11 +520,11 @@ fn series(
     };
     w.delta_reversed[ORDER] = delta_at(x);
     w.delta_dot[0] = delta_dot_at(x);
-    out.rows[0] = row_from(x, z);
+    out.rows[0] = row_from(x);
     // One copy of the order step per order: the Cauchy products get fixed lengths and the
     // special cases of the low orders are resolved at compile time.
     macro_rules! orders {
-        ($($n:literal)*) => { $( w.order::<$n>(&mut out.rows); )* };
+        ($($n:literal)*) => { $( w.order::<$n>(out); )* };
     }
     orders!(0 1 2 3 4 5 6 7 8 9 10 11);
     const _: () = assert!(ORDER == 12, "the orders! list above must count to ORDER");
@@ -413,7 +567,7 @@ mod tests {
     #[test]
     fn first_coefficients_are_the_step_times_the_right_hand_side() {
         // A constant stiffness, so that the series' polynomial and the right-hand side's
-        // table agree exactly (the table's cells agree only to 10⁻⁹, which the near-balance
+        // table agree exactly (the table's cells agree only to 10⁻⁸, which the near-balance
         // of torque and mesh force in ω̇1 would amplify).
         let k = ConstantStiffness {
             stiffness: 3.7e8,
@@ -429,7 +583,7 @@ mod tests {
         }
         d.restart_from(&st);
         let x = d.x;
-        let (local, _) = d.taylor_local(&x, &d.window).ok().unwrap();
+        let (local, _) = d.taylor_local(&x, &d.window, &mut 0).ok().unwrap();
         let h = 1e-5;
         let mut series = Series::zeroed();
         d.series_into(&mut series, &x, h, &local.stiffness);
@@ -437,8 +591,11 @@ mod tests {
         let a1 = d.mech_derivative(split(&x).0, &d.segment, &mut dx);
         let mut dz = [0.0; MAX_FILTER_ORDER];
         d.filter.derivative(split(&x).1, a1, &mut dz);
-        let (mut m, mut f) = ([0.0; super::super::MECH], [0.0; MAX_FILTER_ORDER]);
-        row_into(&series.rows[1], &mut m, &mut f);
+        let filter = FilterSeries::new(&d.recurrence, series.accel(), split(&x).1, h);
+        let mut m = [0.0; super::super::MECH];
+        row_into(&series.rows[1], &mut m);
+        let mut f = [0.0; MAX_FILTER_ORDER];
+        filter_row_into(&filter.rows[1], &mut f);
         for (i, (&got, &want)) in m.iter().zip(&dx).enumerate() {
             let want = h * want;
             assert!(
@@ -454,9 +611,50 @@ mod tests {
             );
         }
         // Order 0 is the state itself.
-        let (mut m0, mut f0) = ([0.0; super::super::MECH], [0.0; MAX_FILTER_ORDER]);
-        row_into(&series.rows[0], &mut m0, &mut f0);
+        let mut m0 = [0.0; super::super::MECH];
+        row_into(&series.rows[0], &mut m0);
+        let mut f0 = [0.0; MAX_FILTER_ORDER];
+        filter_row_into(&filter.rows[0], &mut f0);
         assert_eq!((m0, f0), (*split(&x).0, *split(&x).1));
+    }
+
+    /// The map of a whole step is the filter's series summed, to rounding, for every start
+    /// state and input; a step of another length does not use it.
+    #[test]
+    fn filter_step_map_is_the_filter_series() {
+        let (pair, table) = severe_table();
+        let d = model(&pair, table, &[], SensorParams::default());
+        let h = d.params().max_step;
+        let map = FilterStepMap::new(&d.recurrence, h);
+        assert!(map.is_for(h) && !map.is_for(h * (1.0 + f64::EPSILON)));
+        // A start state and an input with every entry non-zero and of the sizes met in a run
+        // (states ~10 m/s², rates ~10⁵ m/s³; the input's coefficients falling with the order).
+        let z0: FilterState = std::array::from_fn(|i| {
+            if i % 2 == 0 {
+                3.0 - i as f64
+            } else {
+                2e5 * (i as f64 - 4.5)
+            }
+        });
+        let accel: [f64; ORDER] =
+            std::array::from_fn(|n| (-0.7f64).powi(n as i32) * 40.0 / (n + 1) as f64);
+        let mut by_series = z0;
+        FilterSeries::new(&d.recurrence, &accel, &z0, h).end(&mut by_series);
+        let mut by_map = z0;
+        map.apply(&mut by_map, &accel);
+        for (i, (&a, &b)) in by_map.iter().zip(&by_series).enumerate() {
+            let scale = if i % 2 == 0 { 10.0 } else { 1e6 };
+            assert!((a - b).abs() <= 1e-13 * scale, "state {i}: {a:e} vs {b:e}");
+        }
+        // The map is linear in its inputs: doubling both doubles the result (to rounding).
+        let mut doubled = z0.map(|v| 2.0 * v);
+        map.apply(&mut doubled, &accel.map(|u| 2.0 * u));
+        for (i, (&a, &b)) in doubled.iter().zip(&by_map).enumerate() {
+            assert!(
+                (a - 2.0 * b).abs() <= 1e-15 * (2.0 * b).abs().max(1.0),
+                "state {i}"
+            );
+        }
     }
 
     /// A lower-order filter leaves its unused sections exactly at rest through Taylor steps.
