@@ -108,10 +108,7 @@ fn changing_the_mesh_damping_in_place_equals_a_rebuilt_model() {
         b.advance(1.0 / FS).unwrap();
     }
     assert!(a.stats().taylor_steps > stats.taylor_steps + 1000);
-    assert_eq!(
-        a.state().to_array().map(f64::to_bits),
-        b.state().to_array().map(f64::to_bits)
-    );
+    assert_eq!(state_bits(&a.state()), state_bits(&b.state()));
     // Bad ratios are refused and change nothing.
     let kept = a.state();
     for bad in [-0.1, f64::NAN, f64::INFINITY] {
@@ -161,10 +158,7 @@ fn a_corrupt_clock_in_a_snapshot_is_refused_before_any_work() {
         assert!(!err.to_string().contains("  "), "{err}");
         // Refused before any work, and nothing changed.
         assert_eq!(d.stats(), stats, "{what}");
-        assert_eq!(
-            d.state().to_array().map(f64::to_bits),
-            s.to_array().map(f64::to_bits)
-        );
+        assert_eq!(state_bits(&d.state()), state_bits(&s));
     }
     d.set_state(&good);
     d.advance(1.0 / FS).unwrap();
@@ -193,10 +187,7 @@ fn snapshot_round_trip_continues_bit_identically() {
         a.advance(1.0 / FS).unwrap();
         c.advance(1.0 / FS).unwrap();
     }
-    assert_eq!(
-        a.state().to_array().map(f64::to_bits),
-        c.state().to_array().map(f64::to_bits)
-    );
+    assert_eq!(state_bits(&a.state()), state_bits(&c.state()));
     assert_eq!(a.outputs(), c.outputs());
 }
 

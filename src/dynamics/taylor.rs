@@ -344,17 +344,6 @@ impl FilterStepMap {
         self.step.to_bits() == h.to_bits()
     }
 
-    /// The filter state at the end of `series`' step from `z`, in place: by the map if the
-    /// step has its length, by the filter's series otherwise.
-    #[inline(always)]
-    pub(super) fn step_end(&self, rec: &Recurrence, series: &Series, z: &mut FilterState) {
-        if self.is_for(series.step()) {
-            self.apply(z, series.accel());
-        } else {
-            FilterSeries::new(rec, series.accel(), z, series.step()).end(z);
-        }
-    }
-
     /// The filter state after the step from `z` under the input Σ accel[n]·sⁿ, in place.
     #[inline(always)]
     pub(super) fn apply(&self, z: &mut FilterState, accel: &[f64; ORDER]) {

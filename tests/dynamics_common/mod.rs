@@ -156,6 +156,14 @@ pub fn state_difference(
         .fold(0.0, f64::max)
 }
 
+/// The snapshot's numbers as bits: equal only if every number is bit-identical (NaN
+/// included, which `==` would never call equal).
+pub fn state_bits(
+    s: &pitted_gear_pair::dynamics::DynamicsState,
+) -> [u64; pitted_gear_pair::dynamics::DynamicsState::LEN] {
+    s.to_array().map(f64::to_bits)
+}
+
 /// The default pair.
 pub fn gear_pair() -> pitted_gear_pair::geometry::GearPair {
     pitted_gear_pair::geometry::GearPair::new(Default::default()).unwrap()
