@@ -6,11 +6,12 @@
 //! the median wall time of N runs (default 5), the internal step count, ns per internal step,
 //! and the accuracy: the largest difference over the first second's samples against a 4× finer
 //! internal step, per output, relative to the output's largest magnitude; then the default
-//! against Butcher6 at a 64× shorter step, which also refines the steps next to pit edges.
+//! against Butcher6 at a 64× shorter step, which also refines the steps next to pit edges, and
+//! the default's time when only the accelerometer signal is read (what the outputs cost).
 
 use anyhow::Result;
 use pitted_gear_pair::dynamics::{
-    DynamicsParams, GearDynamics, Integrator, RungeKutta, STEEL_DENSITY,
+    DynamicsParams, GearDynamics, Integrator, IntegratorStats, RungeKutta, STEEL_DENSITY,
 };
 use pitted_gear_pair::geometry::{GearPair, GearPairParams};
 use pitted_gear_pair::pitting::{PitLayout, PitShape, PittingLevel};
@@ -90,6 +91,39 @@ fn run(
     Ok(out)
 }
 
+/// Times `runs` runs of `steps` communication steps of 1/FS, reading `read` after each;
+/// returns the median and least wall time, the median CPU time (s) and the last run's
+/// statistics.
+fn time_runs(
+    s: &Scenario,
+    (config, max_step): (Config, f64),
+    runs: usize,
+    steps: usize,
+    read: impl Fn(&GearDynamics<MeshStiffnessTable>) -> f64,
+) -> Result<(f64, f64, f64, IntegratorStats)> {
+    let mut times = Vec::with_capacity(runs);
+    let mut cpu = Vec::with_capacity(runs);
+    let mut stats = None;
+    for _ in 0..runs {
+        let mut d = s.model(config, max_step)?;
+        let t0 = Instant::now();
+        let c0 = cpu_time();
+        let mut checksum = 0.0;
+        for _ in 0..steps {
+            d.advance(1.0 / FS)?;
+            checksum += read(&d);
+        }
+        times.push(t0.elapsed().as_secs_f64());
+        cpu.push(cpu_time() - c0);
+        std::hint::black_box(checksum);
+        stats = Some(d.stats());
+    }
+    times.sort_by(f64::total_cmp);
+    cpu.sort_by(f64::total_cmp);
+    let stats = stats.expect("runs >= 1");
+    Ok((times[runs / 2], times[0], cpu[runs / 2], stats))
+}
+
 fn main() -> Result<()> {
     let runs: usize = std::env::args()
         .skip_while(|a| a != "--runs")
@@ -124,28 +158,11 @@ fn main() -> Result<()> {
         if only.is_some_and(|o| o != i) {
             continue;
         }
-        let mut times = Vec::with_capacity(runs);
-        let mut cpu = Vec::with_capacity(runs);
-        let mut stats = None;
-        for _ in 0..runs {
-            let mut d = s.model(config, max_step)?;
-            let t0 = Instant::now();
-            let c0 = cpu_time();
-            let mut checksum = 0.0;
-            for _ in 0..steps {
-                d.advance(1.0 / FS)?;
-                checksum += d.outputs().sensor_a_y;
-            }
-            times.push(t0.elapsed().as_secs_f64());
-            cpu.push(cpu_time() - c0);
-            std::hint::black_box(checksum);
-            stats = Some(d.stats());
-        }
-        times.sort_by(f64::total_cmp);
-        cpu.sort_by(f64::total_cmp);
-        let median = times[runs / 2];
-        let median_cpu = cpu[runs / 2];
-        let stats = stats.expect("runs >= 1");
+        let timing = time_runs(&s, (config, max_step), runs, steps, |d| {
+            let o = d.outputs();
+            o.sensor_a_y + o.mesh_force
+        })?;
+        let (median, min, median_cpu, stats) = timing;
         // Accuracy over the first second against a 4x finer internal step.
         let acc_steps = FS as usize;
         let coarse = run(&mut s.model(config, max_step)?, acc_steps, 1)?;
@@ -155,7 +172,7 @@ fn main() -> Result<()> {
             "{integrator:?} ({method:?} x{substeps}) max_step {max_step:.3e} s: median wall {median:.4} s (min {:.4}), median CPU {median_cpu:.4} s; \
              {} steps ({} Taylor, {} at breakpoints, {} secant steps), {:.1} ns CPU/step; \
              rel. error vs max_step/4: y1 {:.1e}, v1 {:.1e}, dte {:.1e}, sensor {:.1e}",
-            times[0],
+            min,
             stats.substeps,
             stats.taylor_steps,
             stats.events,
@@ -168,6 +185,13 @@ fn main() -> Result<()> {
         );
     }
     if only.is_none_or(|o| o == 0) {
+        // What the outputs cost: the same run reading only the accelerometer signal (the
+        // paper's measured quantity), which skips the TVMS table and the mesh force.
+        let (median, min, median_cpu, _) =
+            time_runs(&s, (taylor, grid), runs, steps, GearDynamics::sensor_a_y)?;
+        println!(
+            "Taylor default reading only sensor_a_y: median wall {median:.4} s (min {min:.4}), median CPU {median_cpu:.4} s"
+        );
         // The 4x finer step above leaves the Runge-Kutta steps next to pit edges (a fixed
         // rotation each) as they are; an independent reference refines those too.
         let acc_steps = FS as usize / 4;

@@ -1209,6 +1209,14 @@ impl<S: MeshStiffness> GearDynamics<S> {
         self.set_state(&s);
     }
 
+    /// The accelerometer signal at the current state, m/s²: `outputs().sensor_a_y` without
+    /// the rest. For runs that record only the measured signal (spectra, sideband sweeps):
+    /// [`outputs`](Self::outputs) evaluates the TVMS table and the mesh force, about a tenth
+    /// of the cost of a 51.2 kHz run (`examples/bench_dynamics.rs`).
+    pub fn sensor_a_y(&self) -> f64 {
+        self.filter.output(&self.x[MECH..])
+    }
+
     /// Outputs at the current state.
     pub fn outputs(&self) -> DynamicsOutputs {
         let x = &self.x;
@@ -1222,7 +1230,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
             pinion_y: x[Y1],
             pinion_v_y: x[V1],
             pinion_a_y: e.a1,
-            sensor_a_y: self.filter.output(&x[MECH..]),
+            sensor_a_y: self.sensor_a_y(),
             gear_y: x[Y2],
             gear_v_y: x[V2],
             gear_a_y: e.a2,
