@@ -1211,7 +1211,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
 
     /// The accelerometer signal at the current state, m/s²: `outputs().sensor_a_y` without
     /// the rest. For runs that record only the measured signal (spectra, sideband sweeps):
-    /// [`outputs`](Self::outputs) evaluates the TVMS table and the mesh force, about a tenth
+    /// [`outputs`](Self::outputs) evaluates the TVMS table and the mesh force, about an eighth
     /// of the cost of a 51.2 kHz run (`examples/bench_dynamics.rs`).
     pub fn sensor_a_y(&self) -> f64 {
         self.filter.output(&self.x[MECH..])
