@@ -158,11 +158,12 @@ fn main() -> Result<()> {
         if only.is_some_and(|o| o != i) {
             continue;
         }
-        let timing = time_runs(&s, (config, max_step), runs, steps, |d| {
-            let o = d.outputs();
-            o.sensor_a_y + o.mesh_force
-        })?;
-        let (median, min, median_cpu, stats) = timing;
+        // Every output is computed; two are read, so that none of it can be optimised away.
+        let (median, min, median_cpu, stats) =
+            time_runs(&s, (config, max_step), runs, steps, |d| {
+                let o = d.outputs();
+                o.sensor_a_y + o.mesh_force
+            })?;
         // Accuracy over the first second against a 4x finer internal step.
         let acc_steps = FS as usize;
         let coarse = run(&mut s.model(config, max_step)?, acc_steps, 1)?;
