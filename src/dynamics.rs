@@ -770,6 +770,18 @@ fn series_fits(series: &Series, local: &cells::Local) -> Option<f64> {
     fits.then_some(theta_end)
 }
 
+/// What [`GearDynamics::whole_step_series`] left in its series.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum WholeStep {
+    /// The series of the whole step, and one Taylor step takes that step.
+    Fits,
+    /// The series of the whole step, which leaves its window or its cell's reach, or
+    /// separates the teeth.
+    Leaves,
+    /// Nothing: no Taylor step can be planned from the grid point.
+    NotComputed,
+}
+
 /// A Taylor step of a whole internal step from the grid point `steps` (boxed and filled in
 /// place: the series is about 1 kB).
 #[derive(Clone, Debug)]
@@ -1321,11 +1333,11 @@ impl<S: MeshStiffness> GearDynamics<S> {
             }
             // Most grid steps are one Taylor step: its series goes to the pending slot (where
             // a partial step may have put it already) and is summed there, in place.
+            let mut whole = WholeStep::Fits;
             if pending_steps != Some(grid.steps) {
                 let slot = &mut *self.pending.borrow_mut();
-                pending_steps = self
-                    .whole_step_series(&grid, (&mut slot.series, &mut slot.cell_hint))
-                    .then_some(grid.steps);
+                whole = self.whole_step_series(&grid, (&mut slot.series, &mut slot.cell_hint));
+                pending_steps = (whole == WholeStep::Fits).then_some(grid.steps);
             }
             if pending_steps == Some(grid.steps) {
                 let (xm, xf) = split_mut(&mut grid.x);
@@ -1342,7 +1354,10 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 continue;
             }
             let mut cursor = Cursor::at(&grid);
-            let result = self.integrate_interval_in_slot(&mut cursor, step, &mut work);
+            // A step that leaves its window (a tooth entry or exit) starts with the series
+            // just computed: the first substep is that same step, cut at the crossing.
+            let ready = whole == WholeStep::Leaves;
+            let result = self.integrate_interval_in_slot(&mut cursor, step, &mut work, ready);
             if result != Integration::Done {
                 return result;
             }
@@ -1359,7 +1374,8 @@ impl<S: MeshStiffness> GearDynamics<S> {
             let fraction = (target - t_grid) / step;
             let reuse = pending_steps == Some(grid.steps) || {
                 let slot = &mut *self.pending.borrow_mut();
-                let found = self.whole_step_series(&grid, (&mut slot.series, &mut slot.cell_hint));
+                let found = self.whole_step_series(&grid, (&mut slot.series, &mut slot.cell_hint))
+                    == WholeStep::Fits;
                 pending_steps = found.then_some(grid.steps);
                 found
             };
@@ -1378,7 +1394,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
             if !evaluated {
                 pending_steps = None;
                 let result =
-                    self.integrate_interval_in_slot(&mut cursor, target - t_grid, &mut work);
+                    self.integrate_interval_in_slot(&mut cursor, target - t_grid, &mut work, false);
                 if result != Integration::Done {
                     self.pending.get_mut().steps = pending_steps;
                     return result;
@@ -1398,29 +1414,39 @@ impl<S: MeshStiffness> GearDynamics<S> {
     }
 
     /// [`integrate_interval`](Self::integrate_interval) with the pending slot as the scratch
-    /// for its series (the caller has given up the pending series).
+    /// for its series (the caller has given up the pending series); `ready`: the slot holds
+    /// the series of one Taylor step of `len` from the cursor.
     fn integrate_interval_in_slot(
         &self,
         cursor: &mut Cursor,
         len: f64,
         work: &mut Work,
+        ready: bool,
     ) -> Integration {
         let mut slot = self.pending.borrow_mut();
-        self.integrate_interval(cursor, len, work, &mut slot.series)
+        self.integrate_interval(cursor, len, work, (&mut slot.series, ready))
     }
 
     /// Computes into `series` the Taylor series over the whole internal step from the grid
-    /// point; returns whether one Taylor step may take that step (a smooth cell, no
-    /// separation, within the cell's reach and the window).
-    fn whole_step_series(&self, grid: &Grid, (series, hint): (&mut Series, &mut usize)) -> bool {
+    /// point if one Taylor step may be planned there (a smooth cell with room), and says
+    /// whether that step holds throughout (no separation, within the cell's reach and the
+    /// window).
+    fn whole_step_series(
+        &self,
+        grid: &Grid,
+        (series, hint): (&mut Series, &mut usize),
+    ) -> WholeStep {
         let Ok((local, room)) = self.taylor_local(&grid.x, &grid.window, hint) else {
-            return false;
+            return WholeStep::NotComputed;
         };
         if !self.one_taylor_step_takes(grid.step, grid.x[OMEGA1], room) {
-            return false;
+            return WholeStep::NotComputed;
         }
         self.series_into(series, &grid.x, grid.step, &local.stiffness);
-        series_fits(series, &local).is_some_and(|theta_end| grid.window.contains(theta_end))
+        match series_fits(series, &local) {
+            Some(theta_end) if grid.window.contains(theta_end) => WholeStep::Fits,
+            _ => WholeStep::Leaves,
+        }
     }
 
     #[inline(always)]
@@ -1496,7 +1522,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         cursor: &mut Cursor,
         len: f64,
         work: &mut Work,
-        scratch: &mut Series,
+        (scratch, mut ready): (&mut Series, bool),
     ) -> Integration {
         let mut remaining = len;
         let mut switches = 0;
@@ -1505,7 +1531,9 @@ impl<S: MeshStiffness> GearDynamics<S> {
                 return Integration::OverBudget;
             }
             work.trials += 1;
-            let rough = match self.taylor_substep(cursor, remaining, &mut work.stats, scratch) {
+            // Only the first substep can be the step whose series is ready.
+            let step = (&mut *scratch, std::mem::take(&mut ready));
+            let rough = match self.taylor_substep(cursor, remaining, &mut work.stats, step) {
                 Taylor::Taken(taken) => {
                     remaining = if taken >= remaining {
                         0.0
@@ -1552,7 +1580,7 @@ impl<S: MeshStiffness> GearDynamics<S> {
         cursor: &mut Cursor,
         remaining: f64,
         stats: &mut IntegratorStats,
-        series: &mut Series,
+        (series, ready): (&mut Series, bool),
     ) -> Taylor {
         let (local, room) = match self.taylor_local(&cursor.x, &cursor.window, &mut 0) {
             Ok(found) => found,
@@ -1571,7 +1599,11 @@ impl<S: MeshStiffness> GearDynamics<S> {
             }
             remaining / pieces
         };
-        self.series_into(series, &cursor.x, h, &local.stiffness);
+        // A ready series is of this very step: the same start, length and cell (any hint
+        // finds the same cell), so computing it again would give the same bits.
+        if !(ready && h == remaining) {
+            self.series_into(series, &cursor.x, h, &local.stiffness);
+        }
         let theta0 = cursor.x[THETA1];
         let Some(theta_end) = series_fits(series, &local) else {
             return Taylor::NotHere;
@@ -2338,6 +2370,48 @@ mod taylor_tests {
         let layout = PitLayout::preset(PittingLevel::Severe, &PitShape::default(), width);
         let table = MeshStiffnessTable::build(&pair, &layout, &TvmsOptions::default()).unwrap();
         (pair, table)
+    }
+
+    /// A grid step across a tooth entry or exit starts its general path from the series the
+    /// whole-step attempt left behind instead of computing it again: the result must be the
+    /// same bits as with the series recomputed.
+    #[test]
+    fn a_crossing_step_reuses_the_whole_steps_series_bit_for_bit() {
+        let (pair, table) = severe_table();
+        let params = DynamicsParams::from_geometry(&pair, STEEL_DENSITY);
+        let mut d = GearDynamics::from_table(&pair, table, 4.2e8, params).unwrap();
+        let t2 = -20.0 * pair.gear().base_radius() / pair.pinion().base_radius();
+        d.initialize(0.0, 2.0 * std::f64::consts::PI * 30.0, 20.0, t2)
+            .unwrap();
+        let work = |d: &GearDynamics<MeshStiffnessTable>| Work {
+            stats: d.stats,
+            before: d.stats,
+            trials: 0,
+        };
+        let mut crossings = 0;
+        for _ in 0..2000 {
+            let grid = d.grid;
+            let mut ready = Series::zeroed();
+            let whole = d.whole_step_series(&grid, (&mut ready, &mut 0));
+            if whole == WholeStep::Leaves {
+                let mut recomputed = Series::zeroed();
+                let (mut a, mut b) = (Cursor::at(&grid), Cursor::at(&grid));
+                let ra = d.integrate_interval(&mut a, grid.step, &mut work(&d), (&mut ready, true));
+                let rb = d.integrate_interval(
+                    &mut b,
+                    grid.step,
+                    &mut work(&d),
+                    (&mut recomputed, false),
+                );
+                assert!(ra == Integration::Done && rb == Integration::Done);
+                let bits = |x: &State| x.map(f64::to_bits);
+                assert_eq!(bits(&a.x), bits(&b.x), "crossing {crossings}");
+                crossings += 1;
+            }
+            d.advance(grid.step).unwrap();
+        }
+        // 2000 steps of 1/51 200 s span 21 mesh periods, each with an entry and an exit.
+        assert!(crossings >= 40, "{crossings} crossings");
     }
 
     #[test]
