@@ -1313,6 +1313,10 @@ impl<S: MeshStiffness> GearDynamics<S> {
     /// Commits grid steps up to `target`, then sets `x`, `segment` to the state at `target`.
     /// On a non-finite state or an exhausted work budget nothing is changed.
     fn integrate_to(&mut self, target: f64) -> Integration {
+        let mut tried = match self.one_whole_step_to(target) {
+            Ok(done) => return done,
+            Err(tried) => tried,
+        };
         let mut grid = self.grid;
         let mut work = Work {
             stats: self.stats,
@@ -1336,9 +1340,12 @@ impl<S: MeshStiffness> GearDynamics<S> {
             let mut whole = WholeStep::Fits;
             if pending_steps != Some(grid.steps) {
                 let slot = &mut *self.pending.borrow_mut();
-                whole = self.whole_step_series(&grid, (&mut slot.series, &mut slot.cell_hint));
+                whole = tried.take().unwrap_or_else(|| {
+                    self.whole_step_series(&grid, (&mut slot.series, &mut slot.cell_hint))
+                });
                 pending_steps = (whole == WholeStep::Fits).then_some(grid.steps);
             }
+            tried = None;
             if pending_steps == Some(grid.steps) {
                 let (xm, xf) = split_mut(&mut grid.x);
                 let slot = self.pending.borrow();
@@ -1368,9 +1375,10 @@ impl<S: MeshStiffness> GearDynamics<S> {
             grid.steps += 1;
         }
         // The partial step from the grid point to the target (not committed).
-        let mut cursor = Cursor::at(&grid);
         let t_grid = grid.time_of(grid.steps);
+        let mut partial = None;
         if target - t_grid > snap {
+            let mut cursor = Cursor::at(&grid);
             let fraction = (target - t_grid) / step;
             let reuse = pending_steps == Some(grid.steps) || {
                 let slot = &mut *self.pending.borrow_mut();
@@ -1400,17 +1408,58 @@ impl<S: MeshStiffness> GearDynamics<S> {
                     return result;
                 }
             }
+            partial = Some(cursor);
         }
         self.pending.get_mut().steps = pending_steps;
-        if !all_finite(&cursor.x) {
+        // Without a partial step the state is the grid point's: no copy through a cursor.
+        let (x, segment, window) = match &partial {
+            Some(cursor) => (&cursor.x, cursor.segment, cursor.window),
+            None => (&grid.x, grid.segment, grid.window),
+        };
+        if !all_finite(x) {
             return Integration::NonFinite;
         }
+        (self.x, self.segment, self.window) = (*x, segment, window);
         self.grid = grid;
         self.stats = work.stats;
-        self.x = cursor.x;
-        self.segment = cursor.segment;
-        self.window = cursor.window;
         Integration::Done
+    }
+
+    /// The common case of [`integrate_to`](Self::integrate_to), in place: `target` is the next
+    /// grid point and one Taylor step takes the grid step. The end state is checked before it
+    /// is committed and nothing can fail after that, so the grid needs no copy to restore on
+    /// an error. Otherwise nothing is changed, and the error says what the attempt left in
+    /// the pending slot for the next grid step (`None`: not attempted).
+    #[inline]
+    fn one_whole_step_to(&mut self, target: f64) -> Result<Integration, Option<WholeStep>> {
+        let grid = &self.grid;
+        if (grid.time_of(grid.steps + 1) - target).abs() > grid_snap(target) {
+            return Err(None);
+        }
+        let mut x = grid.x;
+        {
+            let slot = &mut *self.pending.borrow_mut();
+            if slot.steps != Some(grid.steps) {
+                let whole = self.whole_step_series(grid, (&mut slot.series, &mut slot.cell_hint));
+                slot.steps = (whole == WholeStep::Fits).then_some(grid.steps);
+                if whole != WholeStep::Fits {
+                    return Err(Some(whole));
+                }
+            }
+            let (xm, xf) = split_mut(&mut x);
+            slot.series.end(xm);
+            self.filter_end(&slot.series, xf);
+        }
+        if !all_finite(&x) {
+            return Ok(Integration::NonFinite);
+        }
+        let grid = &mut self.grid;
+        grid.x = x;
+        grid.steps += 1;
+        (self.x, self.segment, self.window) = (x, grid.segment, grid.window);
+        self.stats.substeps += 1;
+        self.stats.taylor_steps += 1;
+        Ok(Integration::Done)
     }
 
     /// [`integrate_interval`](Self::integrate_interval) with the pending slot as the scratch
