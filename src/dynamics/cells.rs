@@ -3,13 +3,14 @@
 //! Each smooth window of the stiffness (between tooth entries/exits and pit edges) is cut into
 //! cells of at most [`MAX_CELL_WIDTH`]; on every cell the stiffness is interpolated at
 //! Chebyshev nodes by a polynomial of degree [`STIFFNESS_DEGREE`] over the cell's *reach*, the
-//! cell widened by its own width on both sides (clipped at pit edges), so a step that starts in
-//! the cell and rotates the pinion by less than the cell width stays where the polynomial
-//! holds. A cell is kept only if the polynomial matches the stiffness to [`FIT_TOLERANCE`] at
-//! twice as many other points of the reach, ends included; otherwise it is halved. Next to a
-//! pit edge the stiffness has a square-root edge that no polynomial follows, so the cells
-//! shrink geometrically towards it and the last one ([`MIN_CELL_WIDTH`]) is marked rough: the
-//! integrator uses Runge–Kutta there.
+//! cell widened by [`REACH_AHEAD`] of its width ahead (towards larger θ1) and [`REACH_BEHIND`]
+//! behind (clipped at pit edges), so a forward step that starts in the cell and rotates the
+//! pinion by less than one and a half cell widths stays where the polynomial holds, and so does
+//! a backward one of half the width. A cell is kept only if the polynomial matches the stiffness
+//! to [`FIT_TOLERANCE`] at twice as many other points of the reach, ends included; otherwise it
+//! is halved. Next to a pit edge the stiffness has a square-root edge that no polynomial
+//! follows, so the cells shrink geometrically towards it and the last one ([`MIN_CELL_WIDTH`])
+//! is marked rough: the integrator uses Runge–Kutta there.
 //!
 //! The table itself is a cubic spline with knots every 0.25° of pinion angle; the cells
 //! smooth over its knots (C² joins) to within the fit tolerance, below the spline's own
@@ -23,6 +24,20 @@ use std::f64::consts::{PI, TAU};
 const D: usize = STIFFNESS_DEGREE;
 /// Widest cell, rad of pinion angle: one 51.2 kHz sample at up to ≈ 65 Hz pinion speed.
 pub(super) const MAX_CELL_WIDTH: f64 = 8e-3;
+/// How far a cell's reach extends beyond its end, in cell widths. The pinion turns forward
+/// in every drive and load case, so the reach lies mostly ahead: next to the pit edges, where
+/// the cells are narrower than a step, forward steps then get further per cell. The reach is
+/// as long as a symmetric one of a width each way, only shifted forward by half a width; the
+/// 10 s benchmark then takes 549.6 k steps instead of 562.8 k at the same accuracy
+/// (`examples/bench_dynamics.rs`). Longer or further shifted reaches gained no more, and some
+/// doubled the error of `taylor_matches_runge_kutta_on_the_table`, where the cells' fit error
+/// shows.
+pub(super) const REACH_AHEAD: f64 = 1.5;
+/// How far a cell's reach extends before its start, in cell widths: a backward step from the
+/// cell's start still has room, instead of falling back to Runge–Kutta at every cell. The
+/// price is paid by backward rotation: the benchmark turned backwards (under the same driving
+/// torque) takes 586.6 k steps instead of 569.4 k.
+pub(super) const REACH_BEHIND: f64 = 0.5;
 /// Narrowest cell, rad; one that still fails the fit is rough.
 pub(super) const MIN_CELL_WIDTH: f64 = 5e-6;
 /// Largest fit error accepted, relative to the stiffness: a sixth of the table's own error
@@ -224,8 +239,8 @@ fn fit<S: MeshStiffness>(
     cells: &mut Vec<Cell>,
 ) {
     let width = hi - lo;
-    let reach_lo = (lo - width).max(bound_lo);
-    let reach_hi = (hi + width).min(bound_hi);
+    let reach_lo = (lo - REACH_BEHIND * width).max(bound_lo);
+    let reach_hi = (hi + REACH_AHEAD * width).min(bound_hi);
     let centre = 0.5 * (reach_lo + reach_hi);
     let radius = 0.5 * (reach_hi - reach_lo);
     let k = |x: f64| stiffness.stiffness_on_segment(segment, centre + radius * x);
