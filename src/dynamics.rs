@@ -761,7 +761,9 @@ impl Window {
 }
 
 /// θ1 at the end of a Taylor step if the step is valid throughout: the teeth stay in contact
-/// and θ1 stays where the stiffness polynomial holds.
+/// and θ1 stays where the stiffness polynomial holds. Inlined into every grid step (0.7 % of
+/// the benchmark's time when it was a call).
+#[inline]
 fn series_fits(series: &Series, local: &cells::Local) -> Option<f64> {
     let theta_end = series.theta1_end();
     let fits = series.delta_lower_bound > 0.0
