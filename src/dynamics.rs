@@ -1339,15 +1339,16 @@ impl<S: MeshStiffness> GearDynamics<S> {
             }
             // Most grid steps are one Taylor step: its series goes to the pending slot (where
             // a partial step may have put it already) and is summed there, in place.
+            // What `one_whole_step_to` found holds for the first grid step only.
+            let known = tried.take();
             let mut whole = WholeStep::Fits;
             if pending_steps != Some(grid.steps) {
                 let slot = &mut *self.pending.borrow_mut();
-                whole = tried.take().unwrap_or_else(|| {
+                whole = known.unwrap_or_else(|| {
                     self.whole_step_series(&grid, (&mut slot.series, &mut slot.cell_hint))
                 });
                 pending_steps = (whole == WholeStep::Fits).then_some(grid.steps);
             }
-            tried = None;
             if pending_steps == Some(grid.steps) {
                 let (xm, xf) = split_mut(&mut grid.x);
                 let slot = self.pending.borrow();

@@ -24,14 +24,15 @@ use std::f64::consts::{PI, TAU};
 const D: usize = STIFFNESS_DEGREE;
 /// Widest cell, rad of pinion angle: one 51.2 kHz sample at up to ≈ 65 Hz pinion speed.
 pub(super) const MAX_CELL_WIDTH: f64 = 8e-3;
-/// How far a cell's reach extends beyond its end, in cell widths. The pinion turns forward
-/// in every drive and load case, so the reach lies mostly ahead: next to the pit edges, where
-/// the cells are narrower than a step, forward steps then get further per cell. The reach is
-/// as long as a symmetric one of a width each way, only shifted forward by half a width; the
-/// 10 s benchmark then takes 549.6 k steps instead of 562.8 k at the same accuracy
-/// (`examples/bench_dynamics.rs`). Longer or further shifted reaches gained no more, and some
-/// doubled the error of `taylor_matches_runge_kutta_on_the_table`, where the cells' fit error
-/// shows.
+/// How far a cell's reach extends beyond its end, in cell widths. The pinion normally turns
+/// forward (the model has the drive flank only), so the reach lies mostly ahead: next to the
+/// pit edges, where the cells are narrower than a step, forward steps then get further per
+/// cell. The reach is as long as a symmetric one of a width each way, only shifted forward by
+/// half a width; the 10 s benchmark then takes 549.6 k steps instead of 562.8 k at the same
+/// accuracy (`examples/bench_dynamics.rs`). Longer or further shifted reaches gained no more,
+/// and some raised the error of `taylor_matches_runge_kutta_on_the_table`, where the cells'
+/// fit error shows, above its bound (2 ahead and 0.5 behind: 2.05·10⁻⁸ against 10⁻⁸; this
+/// shape: 5.7·10⁻⁹).
 pub(super) const REACH_AHEAD: f64 = 1.5;
 /// How far a cell's reach extends before its start, in cell widths: a backward step from the
 /// cell's start still has room, instead of falling back to Runge–Kutta at every cell. The
