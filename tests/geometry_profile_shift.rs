@@ -9,36 +9,23 @@ use pitted_gear_pair::quadrature::Rule;
 use std::f64::consts::PI;
 use std::num::NonZeroUsize;
 
+mod khk;
+
 fn with(f: impl FnOnce(&mut GearPairParams)) -> GearPairParams {
     let mut p = GearPairParams::default();
     f(&mut p);
     p
 }
 
-/// The worked example "calculation of profile shifted spur gears" of the KHK Gear Technical
-/// Reference (KHK Kohara Gear Industry; the same example is in SDP/SI, "Elements of Metric
-/// Gear Technology"): m = 3 mm, α0 = 20°, z = 12/24, x = 0.6/0.36, tips shortened to keep the
-/// standard clearance (h_a1 = (1 + y − x2) m, h_a2 = (1 + y − x1) m, i.e. k = y − (x1 + x2)).
-/// Its tabulated results: inv α_w = 0.034316, α_w = 26.0886°, y = 0.83329, a = 56.4999 mm,
-/// d_w = 37.6670 / 75.3340 mm, d_a = 44.840 / 79.400 mm, d_f = 32.100 / 66.660 mm; the
-/// transverse contact ratio of the same pair, ε = 1.202, follows from those diameters by
+/// The KHK worked example (tests/khk/mod.rs): its tabulated results are inv α_w = 0.034316,
+/// α_w = 26.0886°, y = 0.83329, a = 56.4999 mm, d_w = 37.6670 / 75.3340 mm,
+/// d_a = 44.840 / 79.400 mm, d_f = 32.100 / 66.660 mm; the transverse contact ratio of the same
+/// pair, ε = 1.202, follows from those diameters by
 /// ε = [√(r_a1² − r_b1²) + √(r_a2² − r_b2²) − a sin α_w]/(π m cos α0) (1.20210 by hand).
 #[test]
 fn khk_profile_shifted_example() {
-    let y = 0.83329;
-    let k = y - (0.6 + 0.36);
-    let params = GearPairParams {
-        pinion_teeth: 12,
-        gear_teeth: 24,
-        module: 3e-3,
-        pinion_profile_shift: 0.6,
-        gear_profile_shift: 0.36,
-        pinion_tip_alteration: k,
-        gear_tip_alteration: k,
-        pinion_bore_radius: 8e-3,
-        gear_bore_radius: 20e-3,
-        ..GearPairParams::default()
-    };
+    let y = khk::WORKING_CENTRE_DISTANCE_FACTOR;
+    let params = khk::params();
     let pair = GearPair::new(params).unwrap();
     let aw = pair.working_pressure_angle();
     assert!((involute(aw) - 0.034316).abs() < 5e-7, "{}", involute(aw));
@@ -51,9 +38,10 @@ fn khk_profile_shifted_example() {
     let y_model = (pair.centre_distance() - pair.reference_centre_distance()) / 3e-3;
     assert!((y_model - y).abs() < 5e-6, "{y_model}");
     assert_eq!(pair.backlash(), 0.0);
+    let [df1, df2] = khk::ROOT_DIAMETERS_MM;
     for (gear, dw, da, df) in [
-        (pair.pinion(), 37.6670, 44.840, 32.100),
-        (pair.gear(), 75.3340, 79.400, 66.660),
+        (pair.pinion(), 37.6670, 44.840, df1),
+        (pair.gear(), 75.3340, 79.400, df2),
     ] {
         let rw = gear.base_radius() / aw.cos();
         assert!((2e3 * rw - dw).abs() < 1e-3, "d_w {}", 2e3 * rw);

@@ -12,7 +12,9 @@
 //! θ1 = 0 when pinion tooth 0 enters contact, i.e. when the gear tip circle crosses the line of
 //! action. The general form is used throughout (ISO 21771 terms): profile shift coefficients
 //! x1, x2 (the generating rack's datum line x·m outside the reference circle), tip alteration
-//! coefficients k1, k2 (tip radius r + (ha* + x + k)·m), and the operating centre distance a_w
+//! coefficients k1, k2 (tip radius r + (ha* + x + k)·m), dedendum coefficients h_fP1*, h_fP2*
+//! of the basic rack profile each gear was cut with (root radius r − (h_fP* − x)·m, ha* + c*
+//! unless given), and the operating centre distance a_w
 //! with its working pressure angle α_w, from inv α_w = inv α0 + 2 (x1 + x2) tan α0 / (z1 + z2)
 //! for zero backlash or from a given a_w (cos α_w = a cos α0 / a_w). Without shift and at the
 //! standard centre distance every quantity is evaluated exactly as the standard formulas do
@@ -23,12 +25,13 @@ use std::f64::consts::PI;
 use thiserror::Error;
 
 /// Inputs of an involute spur gear pair, SI units: the generating rack (α0, ha*, c*), the
-/// profile shift and tip alteration of each gear, and the operating centre distance.
+/// profile shift, tip alteration and dedendum of each gear, and the operating centre distance.
 ///
 /// [`Default`] is this project's *reconstruction* of the target paper's Table 1, which has not
 /// been recovered (docs/parameters.md): z1 = 18, z2 = 47, m = 3.5 mm, α0 = 20°, ha* = 1,
 /// c* = 0.25, L = 20 mm, E = 206 GPa, ν = 0.3, bore radii 15 mm / 25 mm, no profile shift, no
-/// tip alteration, zero-backlash (here: standard) centre distance. m = 3.5 mm is inferred (it
+/// tip alteration, both roots at the rack's ha* + c*, zero-backlash (here: standard) centre
+/// distance. m = 3.5 mm is inferred (it
 /// puts the first pit layer, u = 1.9 mm, on the pitch line); L, E, ν and the bores are
 /// placeholders. [`GearPairParams::paper_fitted`] is the calibration to the target paper's
 /// angles (docs/geometry.md, "The paper-fitted set").
@@ -44,7 +47,9 @@ pub struct GearPairParams {
     pub pressure_angle: f64,
     /// Addendum coefficient ha* of the generating rack (tip radius r + (ha* + x + k)·m).
     pub addendum_coefficient: f64,
-    /// Clearance coefficient c* of the generating rack (root radius r − (ha* + c* − x)·m).
+    /// Clearance coefficient c* of the generating rack: the cutter tip radius
+    /// ρ* = c*/(1 − sin α0), and the root radius r − (ha* + c* − x)·m of a gear whose dedendum
+    /// coefficient is not given.
     pub clearance_coefficient: f64,
     /// Profile shift coefficient x1 of the pinion (ISO 21771; positive away from the centre).
     pub pinion_profile_shift: f64,
@@ -55,6 +60,14 @@ pub struct GearPairParams {
     pub pinion_tip_alteration: f64,
     /// Tip alteration coefficient k2 of the gear.
     pub gear_tip_alteration: f64,
+    /// Dedendum coefficient h_fP1* of the basic rack profile that cut the pinion (ISO 53 /
+    /// ISO 21771: the rack's dedendum over m, i.e. the cutter's addendum): root radius
+    /// r − (h_fP1* − x1)·m; `None` for the shared rack's ha* + c*. The cutter keeps the shared
+    /// tip radius ρ* = c*/(1 − sin α0), so its straight flank ends (h_fP1* − c*)·m inside the
+    /// datum line (docs/geometry.md).
+    pub pinion_dedendum_coefficient: Option<f64>,
+    /// Dedendum coefficient h_fP2* of the gear's basic rack profile; `None` for ha* + c*.
+    pub gear_dedendum_coefficient: Option<f64>,
     /// Operating centre distance a_w, m; `None` for the zero-backlash distance of the shifts
     /// (the standard distance m (z1 + z2)/2 when x1 + x2 = 0).
     pub centre_distance: Option<f64>,
@@ -84,6 +97,8 @@ impl Default for GearPairParams {
             gear_profile_shift: 0.0,
             pinion_tip_alteration: 0.0,
             gear_tip_alteration: 0.0,
+            pinion_dedendum_coefficient: None,
+            gear_dedendum_coefficient: None,
             centre_distance: None,
             face_width: 20e-3,
             youngs_modulus: 206e9,
@@ -106,6 +121,92 @@ impl GearPairParams {
             pinion_tip_alteration: PAPER_FITTED_TIP_ALTERATION[0],
             gear_tip_alteration: PAPER_FITTED_TIP_ALTERATION[1],
             ..Self::default()
+        }
+    }
+}
+
+/// One gear's inputs among [`GearPairParams`], with the FMU names of its parameters.
+#[derive(Clone, Copy, Debug)]
+struct GearInputs {
+    teeth: u32,
+    bore_radius: f64,
+    shift: f64,
+    tip: f64,
+    dedendum: Option<f64>,
+    names: GearNames,
+}
+
+/// FMU variable names of one gear's parameters.
+#[derive(Clone, Copy, Debug)]
+struct GearNames {
+    teeth: &'static str,
+    bore: &'static str,
+    shift: &'static str,
+    tip: &'static str,
+    dedendum: &'static str,
+}
+
+const PINION_NAMES: GearNames = GearNames {
+    teeth: "pinion.teeth",
+    bore: "pinion.bore_radius",
+    shift: "pinion.profile_shift",
+    tip: "pinion.tip_alteration",
+    dedendum: "pinion.dedendum_coefficient",
+};
+
+const GEAR_NAMES: GearNames = GearNames {
+    teeth: "gear.teeth",
+    bore: "gear.bore_radius",
+    shift: "gear.profile_shift",
+    tip: "gear.tip_alteration",
+    dedendum: "gear.dedendum_coefficient",
+};
+
+impl GearPairParams {
+    fn pinion_inputs(&self) -> GearInputs {
+        GearInputs {
+            teeth: self.pinion_teeth,
+            bore_radius: self.pinion_bore_radius,
+            shift: self.pinion_profile_shift,
+            tip: self.pinion_tip_alteration,
+            dedendum: self.pinion_dedendum_coefficient,
+            names: PINION_NAMES,
+        }
+    }
+
+    fn gear_inputs(&self) -> GearInputs {
+        GearInputs {
+            teeth: self.gear_teeth,
+            bore_radius: self.gear_bore_radius,
+            shift: self.gear_profile_shift,
+            tip: self.gear_tip_alteration,
+            dedendum: self.gear_dedendum_coefficient,
+            names: GEAR_NAMES,
+        }
+    }
+
+    /// The dedendum coefficient h_fP* in force for a gear given `dedendum`: ha* + c* unless set.
+    fn dedendum_in_force(&self, dedendum: Option<f64>) -> f64 {
+        dedendum.unwrap_or(self.addendum_coefficient + self.clearance_coefficient)
+    }
+
+    /// Root radius r − (h_fP* − x)·m of a gear of `teeth` with profile shift `shift`, m.
+    fn root_radius(&self, teeth: u32, shift: f64, dedendum: Option<f64>) -> f64 {
+        let depth = match dedendum {
+            // Summed as ha* + c* − x, so that the default radii stay what they were bit for bit.
+            None => self.addendum_coefficient + self.clearance_coefficient - shift,
+            Some(h) => h - shift,
+        };
+        self.module * f64::from(teeth) / 2.0 - depth * self.module
+    }
+
+    /// Depth coefficient, from the datum line, where the cutter's straight flank ends: ha* for
+    /// the shared rack (its tip rounding ρ* = c*/(1 − sin α0) spans exactly the clearance c*),
+    /// h_fP* − c* for a given dedendum with that same tip rounding.
+    fn straight_flank_depth(&self, dedendum: Option<f64>) -> f64 {
+        match dedendum {
+            None => self.addendum_coefficient,
+            Some(h) => h - self.clearance_coefficient,
         }
     }
 }
@@ -296,10 +397,12 @@ pub enum GeometryError {
         /// The computed contact ratio.
         contact_ratio: f64,
     },
-    /// The gear is undercut when generated by the rack: z < 2 (ha* − x)/sin² α0.
+    /// The gear is undercut when generated by the rack: z < 2 (h_F − x)/sin² α0, h_F the depth
+    /// of the cutter's straight flank (ha*, or h_fP* − c* for a given dedendum).
     #[error(
-        "{name} = {teeth}: the tooth is undercut by the generating rack (z < 2 (ha* - x)/sin² \
-         alpha0: at least {minimum} teeth for this addendum_coefficient, {shift_name} and \
+        "{name} = {teeth}: the tooth is undercut by the generating rack (z < 2 (h_F - x)/sin² \
+         alpha0, h_F = addendum_coefficient, or {dedendum_name} - clearance_coefficient when \
+         {dedendum_name} is set: at least {minimum} teeth for these, {shift_name} and \
          pressure_angle, or {shift_name} >= {minimum_shift:.4})"
     )]
     Undercut {
@@ -311,6 +414,8 @@ pub enum GeometryError {
         minimum: u32,
         /// FMU variable name of that gear's profile shift.
         shift_name: &'static str,
+        /// FMU variable name of that gear's dedendum coefficient.
+        dedendum_name: &'static str,
         /// The smallest profile shift free of undercut for this tooth number.
         minimum_shift: f64,
     },
@@ -319,13 +424,16 @@ pub enum GeometryError {
     #[error(
         "{name}: the mating gear's tip reaches below the form circle of this gear's involute \
          (interference: contact would start {depth:.4e} m of roll too low); shorten the mating \
-         tip ({mating_tip}), raise {shift_name}, or use more teeth"
+         tip ({mating_tip}), raise {shift_name} or {dedendum_name} (a deeper cutter generates \
+         the involute further down), or use more teeth"
     )]
     Interference {
         /// FMU variable name of the tooth number of the gear interfered with.
         name: &'static str,
         /// FMU variable name of that gear's profile shift.
         shift_name: &'static str,
+        /// FMU variable name of that gear's dedendum coefficient.
+        dedendum_name: &'static str,
         /// FMU variable name of the mating gear's tip alteration.
         mating_tip: &'static str,
         /// How far (m, along the line of action) the contact would start below the form circle.
@@ -344,12 +452,16 @@ pub enum GeometryError {
     },
     /// The tip of one gear reaches the root circle of the other at the operating centre distance.
     #[error(
-        "{name}: the tip circle reaches the mating root circle at the operating centre distance \
-         (tip clearance {clearance:.4e} m); shorten the tip or raise centre_distance"
+        "{name}, {root_name}: the tip circle reaches the mating root circle at the operating \
+         centre distance (tip clearance {clearance:.4e} m); shorten the tip ({name}), deepen the \
+         mating root (raise {root_name}) or raise centre_distance"
     )]
     TipRootClash {
         /// FMU variable name of the tip alteration of the gear whose tip clashes.
         name: &'static str,
+        /// FMU variable name of the dedendum coefficient of the mating gear, whose root it
+        /// touches.
+        root_name: &'static str,
         /// a_w − r_a − r_f of the mating gear, m (negative).
         clearance: f64,
     },
@@ -384,11 +496,13 @@ pub struct Gear {
     bore_radius: f64,
     base_half_tooth_angle: f64,
     profile_shift: f64,
+    dedendum_coefficient: f64,
     form_roll_distance: f64,
 }
 
 impl Gear {
-    fn new(teeth: u32, p: &GearPairParams, bore_radius: f64, shift: f64, tip: f64) -> Self {
+    fn new(p: &GearPairParams, g: &GearInputs) -> Self {
+        let (teeth, shift, tip) = (g.teeth, g.shift, g.tip);
         let z = f64::from(teeth);
         let pitch_radius = p.module * z / 2.0;
         let (sin0, cos0) = (p.pressure_angle.sin(), p.pressure_angle.cos());
@@ -398,19 +512,19 @@ impl Gear {
             base_radius: pitch_radius * cos0,
             // With x = k = 0 the sums are ha* and ha* + c* exactly: the standard radii.
             tip_radius: pitch_radius + (p.addendum_coefficient + shift + tip) * p.module,
-            root_radius: pitch_radius
-                - (p.addendum_coefficient + p.clearance_coefficient - shift) * p.module,
-            bore_radius,
+            root_radius: p.root_radius(teeth, shift, g.dedendum),
+            bore_radius: g.bore_radius,
             // Tooth thickness on the reference circle s = m (π/2 + 2 x tan α0), so
             // α2 = s/(2r) + inv α0.
             base_half_tooth_angle: PI / (2.0 * z)
                 + 2.0 * shift * p.pressure_angle.tan() / z
                 + involute(p.pressure_angle),
             profile_shift: shift,
-            // The rack's straight flank ends (ρ* = c*/(1 − sin α0)) (ha* − x)·m inside the
+            dedendum_coefficient: p.dedendum_in_force(g.dedendum),
+            // The cutter's straight flank ends (ρ* = c*/(1 − sin α0)) (h_F − x)·m inside the
             // reference circle; it generates the involute down to this roll distance.
             form_roll_distance: pitch_radius * sin0
-                - (p.addendum_coefficient - shift) * p.module / sin0,
+                - (p.straight_flank_depth(g.dedendum) - shift) * p.module / sin0,
         }
     }
 
@@ -430,9 +544,14 @@ impl Gear {
     pub fn tip_radius(&self) -> f64 {
         self.tip_radius
     }
-    /// Root (dedendum) circle radius, m.
+    /// Root (dedendum) circle radius r − (h_fP* − x)·m, m.
     pub fn root_radius(&self) -> f64 {
         self.root_radius
+    }
+    /// Dedendum coefficient h_fP* of the basic rack profile this gear was cut with (ha* + c*
+    /// unless given).
+    pub fn dedendum_coefficient(&self) -> f64 {
+        self.dedendum_coefficient
     }
     /// Hub bore radius, m.
     pub fn bore_radius(&self) -> f64 {
@@ -447,7 +566,8 @@ impl Gear {
         self.profile_shift
     }
     /// Distance along the line of action from the base-circle tangent point to the lowest
-    /// point of the generated involute (the form circle), m: r sin α0 − (ha* − x) m / sin α0.
+    /// point of the generated involute (the form circle), m: r sin α0 − (h_F − x) m / sin α0,
+    /// with h_F = ha* for the shared rack and h_fP* − c* for a given dedendum.
     pub fn form_roll_distance(&self) -> f64 {
         self.form_roll_distance
     }
@@ -554,20 +674,9 @@ impl GearPair {
     pub fn new(params: GearPairParams) -> Result<Self, GeometryError> {
         validate(&params)?;
         let p = &params;
-        let pinion = Gear::new(
-            p.pinion_teeth,
-            p,
-            p.pinion_bore_radius,
-            p.pinion_profile_shift,
-            p.pinion_tip_alteration,
-        );
-        let gear = Gear::new(
-            p.gear_teeth,
-            p,
-            p.gear_bore_radius,
-            p.gear_profile_shift,
-            p.gear_tip_alteration,
-        );
+        let (pinion_inputs, gear_inputs) = (p.pinion_inputs(), p.gear_inputs());
+        let pinion = Gear::new(p, &pinion_inputs);
+        let gear = Gear::new(p, &gear_inputs);
         let alpha0 = p.pressure_angle;
         let reference_distance = pinion.pitch_radius + gear.pitch_radius;
         let shift_sum = p.pinion_profile_shift + p.gear_profile_shift;
@@ -601,62 +710,56 @@ impl GearPair {
         let s_start = line_of_action - gear_tip_span;
         let s_end = pinion_tip_span;
         let sin2 = alpha0.sin().powi(2);
-        for (g, name, shift_name, mating_tip, start) in [
-            (
-                &pinion,
-                "pinion.teeth",
-                "pinion.profile_shift",
-                "gear.tip_alteration",
-                s_start,
-            ),
-            (
-                &gear,
-                "gear.teeth",
-                "gear.profile_shift",
-                "pinion.tip_alteration",
-                line_of_action - s_end,
-            ),
+        for (g, inputs, mating, start) in [
+            (&pinion, &pinion_inputs, &gear_inputs, s_start),
+            (&gear, &gear_inputs, &pinion_inputs, line_of_action - s_end),
         ] {
-            // Rack generation undercuts below z = 2 (ha* − x)/sin² α0.
-            let rack_minimum = 2.0 * (p.addendum_coefficient - g.profile_shift) / sin2;
+            let names = &inputs.names;
+            // Rack generation undercuts below z = 2 (h_F − x)/sin² α0, h_F the depth where the
+            // cutter's straight flank ends.
+            let flank_depth = p.straight_flank_depth(inputs.dedendum);
+            let rack_minimum = 2.0 * (flank_depth - g.profile_shift) / sin2;
             if f64::from(g.teeth) < rack_minimum {
                 return Err(GeometryError::Undercut {
-                    name,
+                    name: names.teeth,
                     teeth: g.teeth,
                     minimum: rack_minimum.ceil() as u32,
-                    shift_name,
-                    minimum_shift: p.addendum_coefficient - f64::from(g.teeth) * sin2 / 2.0,
+                    shift_name: names.shift,
+                    dedendum_name: names.dedendum,
+                    minimum_shift: flank_depth - f64::from(g.teeth) * sin2 / 2.0,
                 });
             }
             if start < g.form_roll_distance || start.is_nan() {
                 return Err(GeometryError::Interference {
-                    name,
-                    shift_name,
-                    mating_tip,
+                    name: names.teeth,
+                    shift_name: names.shift,
+                    dedendum_name: names.dedendum,
+                    mating_tip: mating.names.tip,
                     depth: g.form_roll_distance - start,
                 });
             }
         }
-        for (g, name) in [
-            (&pinion, "pinion.tip_alteration"),
-            (&gear, "gear.tip_alteration"),
-        ] {
+        for (g, inputs) in [(&pinion, &pinion_inputs), (&gear, &gear_inputs)] {
             let tip_thickness = g.tip_thickness();
             // NaN (a degenerate tip) is refused too.
             if tip_thickness.is_nan() || tip_thickness < MIN_TIP_THICKNESS * p.module {
                 return Err(GeometryError::PointedTooth {
-                    name,
+                    name: inputs.names.tip,
                     tip_thickness,
                 });
             }
         }
-        for (tip, root, name) in [
-            (&pinion, &gear, "pinion.tip_alteration"),
-            (&gear, &pinion, "gear.tip_alteration"),
+        for (tip, root, tip_inputs, root_inputs) in [
+            (&pinion, &gear, &pinion_inputs, &gear_inputs),
+            (&gear, &pinion, &gear_inputs, &pinion_inputs),
         ] {
             let clearance = centre_distance - tip.tip_radius - root.root_radius;
             if clearance < 0.0 {
-                return Err(GeometryError::TipRootClash { name, clearance });
+                return Err(GeometryError::TipRootClash {
+                    name: tip_inputs.names.tip,
+                    root_name: root_inputs.names.dedendum,
+                    clearance,
+                });
             }
         }
         let base_pitch = PI * p.module * alpha0.cos();
@@ -819,6 +922,14 @@ fn validate(p: &GearPairParams) -> Result<(), GeometryError> {
         ("gear.profile_shift", p.gear_profile_shift),
         ("pinion.tip_alteration", p.pinion_tip_alteration),
         ("gear.tip_alteration", p.gear_tip_alteration),
+        (
+            "pinion.dedendum_coefficient",
+            p.pinion_dedendum_coefficient.unwrap_or(0.0),
+        ),
+        (
+            "gear.dedendum_coefficient",
+            p.gear_dedendum_coefficient.unwrap_or(0.0),
+        ),
         ("centre_distance", p.centre_distance.unwrap_or(0.0)),
         ("face_width", p.face_width),
         ("youngs_modulus", p.youngs_modulus),
@@ -882,52 +993,44 @@ fn validate(p: &GearPairParams) -> Result<(), GeometryError> {
             "must be positive (or unset for the zero-backlash distance)",
         ));
     }
-    for (name, bore, teeth, shift) in [
-        (
-            "pinion.bore_radius",
-            p.pinion_bore_radius,
-            p.pinion_teeth,
-            p.pinion_profile_shift,
-        ),
-        (
-            "gear.bore_radius",
-            p.gear_bore_radius,
-            p.gear_teeth,
-            p.gear_profile_shift,
-        ),
-    ] {
-        let root = p.module * f64::from(teeth) / 2.0
-            - (p.addendum_coefficient + p.clearance_coefficient - shift) * p.module;
-        if !(bore > 0.0 && bore < root) {
+    for g in [p.pinion_inputs(), p.gear_inputs()] {
+        // The cutter's tip rounding ρ* = c*/(1 − sin α0) takes c*·m of its addendum.
+        if let Some(h) = g.dedendum
+            && h <= p.clearance_coefficient
+        {
             return Err(out(
-                name,
-                bore,
+                g.names.dedendum,
+                h,
+                "must exceed clearance_coefficient: the cutter's tip rounding \
+                 c*/(1 - sin alpha0) spans c*·m of its addendum (0 = addendum_coefficient + \
+                 clearance_coefficient)",
+            ));
+        }
+        let root = p.root_radius(g.teeth, g.shift, g.dedendum);
+        if root <= 0.0 {
+            return Err(out(
+                g.names.dedendum,
+                p.dedendum_in_force(g.dedendum),
+                "the root circle radius r - (h_fP* - x)·m must be positive",
+            ));
+        }
+        if !(g.bore_radius > 0.0 && g.bore_radius < root) {
+            return Err(out(
+                g.names.bore,
+                g.bore_radius,
                 "must be positive and below the root circle radius",
             ));
         }
     }
     // A tip at or below the base circle has no involute flank (and the root must lie below
     // the tip): the addendum ha* + x + k must stay above the base circle's depth.
-    for (name, teeth, shift, tip) in [
-        (
-            "pinion.tip_alteration",
-            p.pinion_teeth,
-            p.pinion_profile_shift,
-            p.pinion_tip_alteration,
-        ),
-        (
-            "gear.tip_alteration",
-            p.gear_teeth,
-            p.gear_profile_shift,
-            p.gear_tip_alteration,
-        ),
-    ] {
-        let pitch = p.module * f64::from(teeth) / 2.0;
-        let tip_radius = pitch + (p.addendum_coefficient + shift + tip) * p.module;
+    for g in [p.pinion_inputs(), p.gear_inputs()] {
+        let pitch = p.module * f64::from(g.teeth) / 2.0;
+        let tip_radius = pitch + (p.addendum_coefficient + g.shift + g.tip) * p.module;
         if tip_radius <= pitch * p.pressure_angle.cos() {
             return Err(out(
-                name,
-                tip,
+                g.names.tip,
+                g.tip,
                 "the tip circle must lie above the base circle",
             ));
         }
