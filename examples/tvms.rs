@@ -8,12 +8,13 @@
 //! cargo run --release --example tvms -- --plot target/tvms.png --sweeps target/
 //! cargo run --release --example tvms -- --geometry paper-fitted --level severe
 //! cargo run --release --example tvms -- --x1 0.3 --x2 -0.1 --k2 -0.05 --centre-distance 114.5
+//! cargo run --release --example tvms -- --hf1 1.3 --hf2 1.4
 //! ```
 //!
 //! `--geometry` picks the standard defaults or the paper-fitted calibration
-//! (`GearPairParams::paper_fitted`); `--x1`, `--x2`, `--k1`, `--k2` and `--centre-distance`
-//! (mm; omitted = zero backlash) then override its profile shifts, tip alterations and
-//! operating centre distance.
+//! (`GearPairParams::paper_fitted`); `--x1`, `--x2`, `--k1`, `--k2`, `--hf1`, `--hf2` and
+//! `--centre-distance` (mm; omitted = zero backlash) then override its profile shifts, tip
+//! alterations, dedendum coefficients (omitted = ha* + c*) and operating centre distance.
 //!
 //! `--plot` draws the TVMS of the four levels over the pitted tooth's engagement
 //! [0°, ε·360°/z1] with a Δk panel; `--sweeps DIR` writes `tvms_sweep_{u,a,b}.png` (Δk of the
@@ -81,6 +82,13 @@ struct Args {
     /// Tip alteration coefficient k2 of the gear.
     #[arg(long, allow_hyphen_values = true)]
     k2: Option<f64>,
+    /// Dedendum coefficient h_fP1* of the pinion's basic rack profile (root radius
+    /// r − (h_fP1* − x1)·m; omitted: ha* + c*).
+    #[arg(long)]
+    hf1: Option<f64>,
+    /// Dedendum coefficient h_fP2* of the gear's basic rack profile (omitted: ha* + c*).
+    #[arg(long)]
+    hf2: Option<f64>,
     /// Operating centre distance, mm (omitted: the zero-backlash distance of the shifts).
     #[arg(long)]
     centre_distance: Option<f64>,
@@ -110,6 +118,12 @@ impl Args {
             if let Some(v) = value {
                 *slot = v;
             }
+        }
+        if self.hf1.is_some() {
+            p.pinion_dedendum_coefficient = self.hf1;
+        }
+        if self.hf2.is_some() {
+            p.gear_dedendum_coefficient = self.hf2;
         }
         if let Some(mm) = self.centre_distance {
             p.centre_distance = Some(mm * 1e-3);

@@ -5,8 +5,9 @@ each tooth a cantilever from its base circle, evaluated with scipy's adaptive qu
 Written from the formulas of docs/geometry.md and docs/stiffness.md and nothing
 else, so it shares no code, no quadrature and no x-form with the Rust engine it checks.
 Default geometry: the reconstructed Table 1 (18/47, m = 3.5 mm, 20 deg, L = 20 mm); `Pair`
-takes profile shifts, tip alterations and a centre distance (docs/geometry.md), with the
-foundation's theta_f from the rack alone (docs/stiffness.md, "Shifted profiles").
+takes profile shifts, tip alterations, a dedendum coefficient per gear and a centre distance
+(docs/geometry.md), with the foundation's theta_f from the rack alone (docs/stiffness.md,
+"Shifted profiles" and "Root").
 """
 import math
 from scipy.integrate import quad
@@ -27,10 +28,12 @@ def inv(a):
     return math.tan(a) - a
 
 
-def gear(z, rint, x=0.0, k=0.0):
-    """One gear cut by the rack (HA, CS) with profile shift x and tip alteration k."""
+def gear(z, rint, x=0.0, k=0.0, hf=None):
+    """One gear cut by the rack (HA, CS) with profile shift x, tip alteration k and the
+    dedendum coefficient hf of its basic rack profile (None: HA + CS)."""
     r = M * z / 2
-    return dict(z=z, r=r, rb=r * math.cos(A0), ra=r + (HA + x + k) * M, rf=r - (HA + CS - x) * M,
+    dedendum = HA + CS if hf is None else hf
+    return dict(z=z, r=r, rb=r * math.cos(A0), ra=r + (HA + x + k) * M, rf=r - (dedendum - x) * M,
                 a2=math.pi / (2 * z) + 2 * x * math.tan(A0) / z + inv(A0), rint=rint)
 
 
@@ -42,8 +45,8 @@ class Pair:
     inv a_w = inv a0 + 2 (x1 + x2) tan a0 / (z1 + z2) for zero backlash, or from a given centre
     distance, then the start of contact and the contact ratio."""
 
-    def __init__(self, x1=0.0, x2=0.0, k1=0.0, k2=0.0, centre_distance=None):
-        self.P, self.G = gear(Z1, RINT1, x1, k1), gear(Z2, RINT2, x2, k2)
+    def __init__(self, x1=0.0, x2=0.0, k1=0.0, k2=0.0, centre_distance=None, hf1=None, hf2=None):
+        self.P, self.G = gear(Z1, RINT1, x1, k1, hf1), gear(Z2, RINT2, x2, k2, hf2)
         a = self.P["r"] + self.G["r"]
         target = inv(A0) + 2 * (x1 + x2) * math.tan(A0) / (Z1 + Z2)
         aw0 = brentq(lambda t: inv(t) - target, 1e-6, math.pi / 2 - 1e-6, xtol=1e-16, rtol=1e-15)

@@ -9,7 +9,11 @@ import math
 import pem_reference as ref
 from gearfmu import TVMS_STEP_DEG, tvms_example
 
-TOLERANCE = 1e-7  # the engine's own accuracy target is 1e-6; it measures about 1e-9
+# The engine's own accuracy target is 1e-6. It measures 1.36e-9 (at 232.36 deg): the cubic
+# spline of its stiffness table (0.25 deg nodes); its quadrature alone agrees with this reference
+# to 5e-14, and this reference's quad with a 120-point Gauss-Legendre rule to 4e-16
+# (docs/stiffness.md, "The table").
+TOLERANCE = 1e-7
 
 
 def test_contact_ratio_matches_the_reference_geometry():

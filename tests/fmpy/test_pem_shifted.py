@@ -1,6 +1,7 @@
 """The TVMS engine (through the `tvms` example) against the independent scipy reference
-(pem_reference.Pair) for profile-shifted, tip-altered and opened pairs: the shifted tooth, its
-root and the operating geometry enter the engine and the reference separately."""
+(pem_reference.Pair) for profile-shifted, tip-altered, opened pairs and pairs with a dedendum
+of their own per gear: the shifted tooth, its root and the operating geometry enter the engine
+and the reference separately."""
 
 from __future__ import annotations
 
@@ -24,6 +25,10 @@ CASES = {
     "paper-fitted": (["--geometry", "paper-fitted"], dict(k1=-0.0924, k2=-0.0241)),
     "opened centre distance": (["--x1", "0.2", "--centre-distance", "114.6"],
                                dict(x1=0.2, centre_distance=0.1146)),
+    # The root alone: the contact stays, the fillet-foundation term moves.
+    "deeper pinion root": (["--hf1", "1.3"], dict(hf1=1.3)),
+    "own roots, shifted": (["--x1", "0.3", "--x2", "-0.1", "--hf1", "1.2", "--hf2", "1.45"],
+                           dict(x1=0.3, x2=-0.1, hf1=1.2, hf2=1.45)),
 }
 
 
@@ -41,9 +46,15 @@ def example_rows(options: list[str]) -> list[tuple[float, float]]:
 def test_shifted_tvms_matches_the_independent_reference(name):
     options, geometry = CASES[name]
     pair = ref.Pair(**geometry)
-    assert abs(pair.EPS - ref.EPS) > 1e-3, "the case must change the geometry"
     rows = example_rows(options)
     assert len(rows) > 900
     worst = max((abs(k / pair.mesh_stiffness(math.radians(deg)) - 1.0), deg) for deg, k in rows)
-    print(f"{name}: eps {pair.EPS:.6f}, largest deviation {worst[0]:.2e} at {worst[1]} deg")
+    # Far from the stiffness without the case's change (the standard pair, or the same pair at
+    # the rack's roots when the case sets roots), so that agreement means the engine took it.
+    without_roots = {key: v for key, v in geometry.items() if key not in ("hf1", "hf2")}
+    base = ref.Pair(**without_roots) if without_roots != geometry else ref.STANDARD
+    moved = max(abs(k / base.mesh_stiffness(math.radians(deg)) - 1.0) for deg, k in rows)
+    print(f"{name}: eps {pair.EPS:.6f}, largest deviation {worst[0]:.2e} at {worst[1]} deg, "
+          f"{moved:.2e} from the pair without the change")
+    assert moved > 1e-3, "the case must change the stiffness"
     assert worst[0] < TOLERANCE, f"largest deviation {worst[0]:.3e} at theta = {worst[1]} deg"
