@@ -59,7 +59,7 @@ impl Rng {
     }
 }
 
-const N_VARS: usize = 54;
+const N_VARS: usize = 56;
 
 /// A hostile real: special values, extremes, or a plausible value near `typical`.
 fn real(rng: &mut Rng, typical: f64) -> f64 {

@@ -65,6 +65,24 @@ const CASES: &[(&[Set], &str)] = &[
     (&[R("pinion.bore_radius", 0.0)], "pinion.bore_radius"),
     (&[R("pinion.bore_radius", 0.03)], "pinion.bore_radius"), // beyond the root circle
     (&[R("gear.bore_radius", 0.1)], "gear.bore_radius"),
+    // A dedendum within the cutter's tip rounding, a root circle at the centre, a root the
+    // standard mating tip touches (with a small clearance coefficient, so that the flank
+    // still reaches below the mating tip).
+    (
+        &[R("pinion.dedendum_coefficient", 0.2)],
+        "pinion.dedendum_coefficient",
+    ),
+    (
+        &[R("gear.dedendum_coefficient", 24.0)],
+        "gear.dedendum_coefficient",
+    ),
+    (
+        &[
+            R("clearance_coefficient", 0.05),
+            R("gear.dedendum_coefficient", 0.9),
+        ],
+        "gear.dedendum_coefficient",
+    ),
     // Non-positive masses and stiffnesses, bad numerics and sensor.
     (&[R("pinion.mass", 0.0)], "pinion.mass"),
     (&[R("pinion.inertia", 0.0)], "pinion.inertia"),

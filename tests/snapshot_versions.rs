@@ -45,28 +45,37 @@ fn outputs() -> [u32; 5] {
 }
 const H: f64 = 1.0 / 51_200.0;
 
-/// Earlier variable tables (snapshot format 1, which records no version): the release before
-/// `pitting.level` became an Integer, and the last format-1 build before the geometry
-/// parameters (profile shift, tip alteration, centre distance) were appended. Each is refused,
-/// naming its GUID hash and this FMU's version and GUID, and the refusing instance keeps its
-/// own state.
+/// Earlier variable tables: the release before `pitting.level` became an Integer and the last
+/// format-1 build before the geometry parameters (profile shift, tip alteration, centre
+/// distance) were appended (snapshot format 1, which records no version), and the format-2
+/// build that appended them, before the dedendum coefficients were. Each is refused, naming
+/// its writer as far as the blob records it (format 1: the GUID hash; format 2: version and
+/// GUID too) and this FMU's version and GUID, and the refusing instance keeps its own state.
 #[test]
 fn previous_tables_blobs_are_refused_naming_both_versions() {
-    for (file, old_guid) in [
+    const FORMAT_1: &str = "snapshot format 1, which records no model version";
+    for (file, old_guid, writer) in [
         (
             "state-b81a08a-severe-t0.01.bin",
             "{93ad1c68-fb53-4be4-bcfb-422079f05531}",
+            FORMAT_1,
         ),
         (
             "state-5f339f6-severe-t0.01.bin",
             "{b732d2a5-78e9-aa9e-533e-65bcf4e6bc26}",
+            FORMAT_1,
+        ),
+        (
+            "state-geometry-shift-severe-t0.01.bin",
+            "{dd16042b-2502-003b-9bc4-d5896fd2d629}",
+            "PittedGearPair 0.1.0 (GUID {dd16042b-2502-003b-9bc4-d5896fd2d629})",
         ),
     ] {
-        refused(&fixture(file), old_guid);
+        refused(&fixture(file), old_guid, writer);
     }
 }
 
-fn refused(blob: &[u8], old_guid: &str) {
+fn refused(blob: &[u8], old_guid: &str, writer: &str) {
     assert_ne!(
         guid::<GearFmu>(),
         old_guid,
@@ -90,7 +99,7 @@ fn refused(blob: &[u8], old_guid: &str) {
         .unwrap_or_else(|| panic!("no refusal logged: {log:?}"));
     for part in [
         old_hash.as_str(),
-        "snapshot format 1, which records no model version",
+        writer,
         &format!("this FMU is PittedGearPair {}", GearFmu::VERSION),
         &this.guid,
     ] {
@@ -101,7 +110,7 @@ fn refused(blob: &[u8], old_guid: &str) {
 }
 
 /// What the writing builds' outputs were after ten more steps from the blob (their logs; the
-/// README lists them): the same for all three, as the physics of the default pair did not
+/// README lists them): the same for all four, as the physics of the default pair did not
 /// change between them.
 const NEXT_OUTPUTS: [f64; 5] = [
     1.92176759617934,
@@ -119,12 +128,12 @@ fn continue_from(s: &Slave) -> Vec<u64> {
     s.reals(&outputs()).iter().map(|x| x.to_bits()).collect()
 }
 
-/// The build that appended the geometry parameters (the same variable table, so the same GUID,
-/// snapshot format 2): restored and continued bit for bit as that build (and the format-1
-/// builds before it) continued, and as this build continues an uninterrupted run.
+/// The build that appended the dedendum coefficients (the same variable table, so the same
+/// GUID, snapshot format 2): restored and continued bit for bit as that build (and the builds
+/// before it) continued, and as this build continues an uninterrupted run.
 #[test]
 fn blob_of_this_table_restores_and_continues_identically() {
-    let blob = fixture("state-geometry-shift-severe-t0.01.bin");
+    let blob = fixture("state-geometry-root-severe-t0.01.bin");
     assert_eq!(u32::from_le_bytes(blob[8..12].try_into().unwrap()), 2);
     let restored = Slave::new(api(), &guid::<GearFmu>(), false);
     assert_eq!(restored.restore(&blob), OK, "{:?}", restored.sink.take());

@@ -141,6 +141,10 @@ fn the_initial_dependencies_cover_what_each_known_changes() {
         "pitting.custom" => vec![fmi_glue::Value::String("1.9,5,0.3,0.2,0.4".into())],
         // 0 is "zero backlash"; a given distance must lie beyond it (113.75 mm here).
         "centre_distance" => vec![fmi_glue::Value::Real(0.114)],
+        // 0 is "ha* + c*"; a given dedendum must exceed c* (a deeper root here).
+        "pinion.dedendum_coefficient" | "gear.dedendum_coefficient" => {
+            vec![fmi_glue::Value::Real(1.3)]
+        }
         _ => fmu_build::dependencies::nearby_values(value),
     };
     let severe = || {

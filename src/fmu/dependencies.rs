@@ -26,9 +26,10 @@ const CONTACT: [&str; 10] = [
     "centre_distance",
 ];
 
-/// The mesh stiffness at the start angle: the tooth geometry, material and pits, and the bores
-/// (the fillet-foundation term sees the gear body down to the bore).
-const STIFFNESS: [&str; 22] = [
+/// The mesh stiffness at the start angle: the tooth geometry, material and pits, and the root
+/// circles and bores (the fillet-foundation term sees the gear body from the root down to the
+/// bore).
+const STIFFNESS: [&str; 24] = [
     "pinion.teeth",
     "gear.teeth",
     "module",
@@ -40,6 +41,8 @@ const STIFFNESS: [&str; 22] = [
     "gear.tip_alteration",
     "centre_distance",
     "clearance_coefficient",
+    "pinion.dedendum_coefficient",
+    "gear.dedendum_coefficient",
     "face_width",
     "youngs_modulus",
     "poisson_ratio",

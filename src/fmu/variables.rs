@@ -24,7 +24,7 @@ macro_rules! concat_desc {
 }
 
 /// Every variable of the gear FMU, in value-reference order.
-pub static VARIABLES: [V; 54] = [
+pub static VARIABLES: [V; 56] = [
     // Inputs.
     V::real(
         "pinion.tau",
@@ -177,7 +177,7 @@ pub static VARIABLES: [V; 54] = [
     .min(0.0),
     V::real(
         "clearance_coefficient",
-        concat_desc!("Clearance coefficient c* (root radius r - (ha* + c*)·m)"),
+        concat_desc!("Clearance coefficient c* of the rack: cutter tip radius c*/(1 - sin alpha0)·m; root radius r - (ha* + c*)·m where no dedendum_coefficient is given"),
         |m| m.geometry.clearance_coefficient,
         Some(|m, x| m.geometry.clearance_coefficient = x),
     )
@@ -433,14 +433,14 @@ pub static VARIABLES: [V; 54] = [
     // appended so that the value references above stay what they were.
     V::real(
         "pinion.profile_shift",
-        "Profile shift coefficient x1 of the pinion (root radius r - (ha* + c* - x1)·m)",
+        "Profile shift coefficient x1 of the pinion (root radius r - (h_fP1* - x1)·m)",
         |m| m.geometry.pinion_profile_shift,
         Some(|m, x| m.geometry.pinion_profile_shift = x),
     )
     .parameter(),
     V::real(
         "gear.profile_shift",
-        "Profile shift coefficient x2 of the gear (root radius r - (ha* + c* - x2)·m)",
+        "Profile shift coefficient x2 of the gear (root radius r - (h_fP2* - x2)·m)",
         |m| m.geometry.gear_profile_shift,
         Some(|m, x| m.geometry.gear_profile_shift = x),
     )
@@ -468,6 +468,24 @@ pub static VARIABLES: [V; 54] = [
     .parameter()
     .unit("m")
     .display_unit("mm")
+    .min(0.0),
+    // Per-gear dedendum of the basic rack profile (ISO 53 / ISO 21771), appended so that the
+    // value references above stay what they were.
+    V::real(
+        "pinion.dedendum_coefficient",
+        "Dedendum coefficient h_fP1* of the basic rack profile that cut the pinion (the cutter's addendum): root radius r - (h_fP1* - x1)·m; 0 = addendum_coefficient + clearance_coefficient",
+        |m| m.geometry.pinion_dedendum_coefficient.unwrap_or(0.0),
+        Some(|m, x| m.geometry.pinion_dedendum_coefficient = (x != 0.0).then_some(x)),
+    )
+    .parameter()
+    .min(0.0),
+    V::real(
+        "gear.dedendum_coefficient",
+        "Dedendum coefficient h_fP2* of the basic rack profile that cut the gear (the cutter's addendum): root radius r - (h_fP2* - x2)·m; 0 = addendum_coefficient + clearance_coefficient",
+        |m| m.geometry.gear_dedendum_coefficient.unwrap_or(0.0),
+        Some(|m, x| m.geometry.gear_dedendum_coefficient = (x != 0.0).then_some(x)),
+    )
+    .parameter()
     .min(0.0),
 ];
 
