@@ -3,7 +3,7 @@
 //! naming the parameter, and what it changes in the mesh stiffness (the fillet-foundation term
 //! only, for teeth cantilevered from the base circle).
 
-use pitted_gear_pair::compliance::{ToothBeam, Workspace};
+use pitted_gear_pair::compliance::{Foundation, ToothBeam, Workspace};
 use pitted_gear_pair::geometry::{GearPair, GearPairParams, GeometryError};
 use pitted_gear_pair::pitting::PitLayout;
 use pitted_gear_pair::quadrature::Rule;
@@ -114,10 +114,11 @@ fn a_dedendum_of_ha_plus_c_is_the_default_bit_for_bit() {
 }
 
 /// Sainsot's foundation term with u_f = X_c − h_c tan α1 − r_f, S_f = 2 r_f θ_f and
-/// h_f = r_f/r_int: a deeper root (larger h_fP*) lengthens u_f and shortens S_f, so u_f/S_f
-/// grows, and the quadratic and linear terms in it (L*, M* > 0) outweigh the slight fall of P*
-/// with h_f: the foundation gets more compliant, at every contact. The beam terms start at the
-/// base circle and do not see the root; the mating gear does not change at all.
+/// h_f = r_f/r_int: a deeper root (larger h_fP*) lengthens u_f by the added depth while S_f
+/// changes far less (r_f falls, θ_f grows with the cutter's depth), so u_f/S_f grows, and the
+/// quadratic and linear terms in it (L*, M* > 0) outweigh the slight fall of P* with h_f: the
+/// foundation gets more compliant, at every contact. The beam terms start at the base circle
+/// and do not see the root; the mating gear does not change at all.
 #[test]
 fn a_deeper_root_makes_the_foundation_more_compliant() {
     let rule = Rule::gauss_legendre(NonZeroUsize::new(24).unwrap());
@@ -202,6 +203,27 @@ fn a_deeper_root_makes_the_foundation_more_compliant() {
             last_mean = mean;
         }
     }
+}
+
+/// θ_f (the fillet–root junction) moves with the depth at which the cutter's straight flank
+/// ends, h_fP* − c*: a deeper cutter has a narrower tip, 2 tan α0 per unit depth over z.
+#[test]
+fn theta_f_follows_the_cutter_depth() {
+    let base = GearPair::new(GearPairParams::default()).unwrap();
+    let deeper = GearPair::new(with(|p| p.gear_dedendum_coefficient = Some(1.4))).unwrap();
+    assert_eq!(deeper.gear().straight_flank_depth(), 1.4 - 0.25);
+    let t0 = Foundation::new(&base, base.gear()).theta_f;
+    let t1 = Foundation::new(&deeper, deeper.gear()).theta_f;
+    let expected = 2.0 * 20f64.to_radians().tan() * (1.4 - 1.25) / 47.0;
+    assert!(
+        ((t1 - t0) - expected).abs() < 1e-15,
+        "{} vs {expected}",
+        t1 - t0
+    );
+    assert_eq!(
+        Foundation::new(&deeper, deeper.pinion()),
+        Foundation::new(&base, base.pinion())
+    );
 }
 
 /// With the base/root mismatch modelled, the beam does see the root: a deeper pinion root

@@ -86,7 +86,8 @@ const SAINSOT: [[f64; 6]; 4] = [
 ];
 
 /// The fillet-foundation model of one gear: Sainsot's polynomial coefficients evaluated at
-/// h_f = r_f/r_int and θ_f (ROSS formula, ρ* = c*/(1 − sin α0)), and S_f = 2 r_f θ_f.
+/// h_f = r_f/r_int and θ_f (ROSS formula, ρ* = c*/(1 − sin α0), with the depth h_F of the
+/// gear's cutter flank in place of ha*: the same for the shared rack), and S_f = 2 r_f θ_f.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Foundation {
     /// [L*, M*, P*, Q*].
@@ -105,8 +106,10 @@ impl Foundation {
     pub fn new(pair: &GearPair, gear: &Gear) -> Self {
         let p = pair.params();
         let rho = p.clearance_coefficient / (1.0 - p.pressure_angle.sin());
+        // A deeper cutter with the same tip rounding has a narrower tip, so the fillet–root
+        // junction lies further from the space's middle: 2 tan α0 per unit of depth.
         let theta_f = (PI / 2.0
-            + 2.0 * p.pressure_angle.tan() * (p.addendum_coefficient - rho)
+            + 2.0 * p.pressure_angle.tan() * (gear.straight_flank_depth() - rho)
             + 2.0 * rho / p.pressure_angle.cos())
             / f64::from(gear.teeth());
         let h_f = gear.root_radius() / gear.bore_radius();

@@ -497,6 +497,7 @@ pub struct Gear {
     base_half_tooth_angle: f64,
     profile_shift: f64,
     dedendum_coefficient: f64,
+    straight_flank_depth: f64,
     form_roll_distance: f64,
 }
 
@@ -521,6 +522,7 @@ impl Gear {
                 + involute(p.pressure_angle),
             profile_shift: shift,
             dedendum_coefficient: p.dedendum_in_force(g.dedendum),
+            straight_flank_depth: p.straight_flank_depth(g.dedendum),
             // The cutter's straight flank ends (ρ* = c*/(1 − sin α0)) (h_F − x)·m inside the
             // reference circle; it generates the involute down to this roll distance.
             form_roll_distance: pitch_radius * sin0
@@ -552,6 +554,11 @@ impl Gear {
     /// unless given).
     pub fn dedendum_coefficient(&self) -> f64 {
         self.dedendum_coefficient
+    }
+    /// Depth coefficient h_F, from the cutter's datum line, where its straight flank ends and
+    /// its tip rounding begins: ha* for the shared rack, h_fP* − c* for a given dedendum.
+    pub fn straight_flank_depth(&self) -> f64 {
+        self.straight_flank_depth
     }
     /// Hub bore radius, m.
     pub fn bore_radius(&self) -> f64 {

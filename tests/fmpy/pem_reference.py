@@ -33,7 +33,10 @@ def gear(z, rint, x=0.0, k=0.0, hf=None):
     dedendum coefficient hf of its basic rack profile (None: HA + CS)."""
     r = M * z / 2
     dedendum = HA + CS if hf is None else hf
+    # Where the cutter's straight flank ends (its tip rounding spans CS): HA for the shared rack.
+    flank = HA if hf is None else hf - CS
     return dict(z=z, r=r, rb=r * math.cos(A0), ra=r + (HA + x + k) * M, rf=r - (dedendum - x) * M,
+                flank=flank,
                 a2=math.pi / (2 * z) + 2 * x * math.tan(A0) / z + inv(A0), rint=rint)
 
 
@@ -86,7 +89,7 @@ def tooth_compliance(g, a1):
     ka = quad(lambda a: (a2 - a) * math.cos(a) * math.sin(a1) ** 2
               / (2 * E * L * den(a)), -a1, a2, epsabs=0, epsrel=1e-13, limit=200)[0]
     rho = CS / (1 - math.sin(A0))
-    tf = (math.pi / 2 + 2 * math.tan(A0) * (HA - rho) + 2 * rho / math.cos(A0)) / g["z"]
+    tf = (math.pi / 2 + 2 * math.tan(A0) * (g["flank"] - rho) + 2 * rho / math.cos(A0)) / g["z"]
     hf = g["rf"] / g["rint"]
     coef = {k: c[0] / tf ** 2 + c[1] * hf ** 2 + c[2] * hf / tf + c[3] / tf + c[4] * hf + c[5]
             for k, c in SAINSOT.items()}
