@@ -86,6 +86,16 @@ fn main() -> Result<()> {
         ("pressure_angle_deg", params.pressure_angle.to_degrees()),
         ("addendum_coefficient", params.addendum_coefficient),
         ("clearance_coefficient", params.clearance_coefficient),
+        (
+            "pinion_dedendum_coefficient",
+            pair.pinion().dedendum_coefficient(),
+        ),
+        (
+            "gear_dedendum_coefficient",
+            pair.gear().dedendum_coefficient(),
+        ),
+        ("pinion_root_radius_mm", pair.pinion().root_radius() * 1e3),
+        ("gear_root_radius_mm", pair.gear().root_radius() * 1e3),
         ("face_width_mm", params.face_width * 1e3),
         ("youngs_modulus_pa", params.youngs_modulus),
         ("poisson_ratio", params.poisson_ratio),
