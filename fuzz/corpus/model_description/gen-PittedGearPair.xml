@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="PittedGearPair" guid="{b732d2a5-78e9-aa9e-533e-65bcf4e6bc26}" description="18/47 spur gear pair whose driving pinion has one pitted tooth: time-varying mesh stiffness by the potential energy method, 4-DOF (2 torsional + 2 translational) dynamics, torques in, angles, speeds and vibration out" author="PittedGearPair contributors" version="0.1.0" generationTool="fmu-build 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="2.0" modelName="PittedGearPair" guid="{2c9ae42c-c2a2-fb89-1c6e-057bf8d8ec3a}" description="18/47 spur gear pair whose driving pinion has one pitted tooth: time-varying mesh stiffness by the potential energy method, 4-DOF (2 torsional + 2 translational) dynamics, torques in, angles, speeds and vibration out" author="PittedGearPair contributors" version="0.1.0" generationTool="fmu-build 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="PittedGearPair" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -126,7 +126,7 @@
     <ScalarVariable name="addendum_coefficient" valueReference="21" description="Addendum coefficient ha* (tip radius r + ha*·m) (reconstructed default, see documentation)" causality="parameter" variability="fixed">
       <Real min="0" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="clearance_coefficient" valueReference="22" description="Clearance coefficient c* (root radius r - (ha* + c*)·m) (reconstructed default, see documentation)" causality="parameter" variability="fixed">
+    <ScalarVariable name="clearance_coefficient" valueReference="22" description="Clearance coefficient c* of the rack: cutter tip radius c*/(1 - sin alpha0)·m; root radius r - (ha* + c*)·m where no dedendum_coefficient is given (reconstructed default, see documentation)" causality="parameter" variability="fixed">
       <Real min="0" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="face_width" valueReference="23" description="Face width L (reconstructed default, see documentation)" causality="parameter" variability="fixed">
@@ -207,6 +207,27 @@
     <ScalarVariable name="sensor.order" valueReference="48" description="Accelerometer low-pass order (even, 2 to 8)" causality="parameter" variability="fixed">
       <Integer min="2" max="8" start="8"/>
     </ScalarVariable>
+    <ScalarVariable name="pinion.profile_shift" valueReference="49" description="Profile shift coefficient x1 of the pinion (root radius r - (h_fP1* - x1)·m)" causality="parameter" variability="fixed">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gear.profile_shift" valueReference="50" description="Profile shift coefficient x2 of the gear (root radius r - (h_fP2* - x2)·m)" causality="parameter" variability="fixed">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="pinion.tip_alteration" valueReference="51" description="Tip alteration coefficient k1 of the pinion: tip radius r + (ha* + x1 + k1)·m (negative shortens the tip)" causality="parameter" variability="fixed">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gear.tip_alteration" valueReference="52" description="Tip alteration coefficient k2 of the gear: tip radius r + (ha* + x2 + k2)·m (negative shortens the tip)" causality="parameter" variability="fixed">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="centre_distance" valueReference="53" description="Operating centre distance a_w; 0 = the zero-backlash distance of the profile shifts (standard m(z1+z2)/2 without shift)" causality="parameter" variability="fixed">
+      <Real unit="m" displayUnit="mm" min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="pinion.dedendum_coefficient" valueReference="54" description="Dedendum coefficient h_fP1* of the basic rack profile that cut the pinion (the cutter's addendum): root radius r - (h_fP1* - x1)·m; 0 = addendum_coefficient + clearance_coefficient" causality="parameter" variability="fixed">
+      <Real min="0" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gear.dedendum_coefficient" valueReference="55" description="Dedendum coefficient h_fP2* of the basic rack profile that cut the gear (the cutter's addendum): root radius r - (h_fP2* - x2)·m; 0 = addendum_coefficient + clearance_coefficient" causality="parameter" variability="fixed">
+      <Real min="0" start="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -229,19 +250,19 @@
     <InitialUnknowns>
       <Unknown index="3" dependencies="45"/>
       <Unknown index="4" dependencies="46"/>
-      <Unknown index="5" dependencies="1 2 18 19 20 21 22 23 24 25 26 27 28 29 31 33 34 35 39 40 41 42 43 44 45"/>
+      <Unknown index="5" dependencies="1 2 18 19 20 21 22 23 24 25 26 27 28 29 31 33 34 35 39 40 41 42 43 44 45 50 51 52 53 54 55 56"/>
       <Unknown index="6" dependencies="18 19 46"/>
       <Unknown index="7" dependencies="1 2 18 19 20 21 24 27 28 29 31 33 34"/>
       <Unknown index="8" dependencies=""/>
-      <Unknown index="9" dependencies="1 2 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 38 39 40 41 42 43 44 45 46"/>
-      <Unknown index="10" dependencies="1 2 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 38 39 40 41 42 43 44 45 46 48 49"/>
+      <Unknown index="9" dependencies="1 2 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 38 39 40 41 42 43 44 45 46 50 51 52 53 54 55 56"/>
+      <Unknown index="10" dependencies="1 2 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 38 39 40 41 42 43 44 45 46 48 49 50 51 52 53 54 55 56"/>
       <Unknown index="11" dependencies="1 2 18 19 20 21 24 27 28 29 31 33 35"/>
       <Unknown index="12" dependencies=""/>
-      <Unknown index="13" dependencies="1 2 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 38 39 40 41 42 43 44 45 46"/>
-      <Unknown index="14" dependencies="1 2 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 38 39 40 41 42 43 44 45 46"/>
-      <Unknown index="15" dependencies="18 19 20 21 22 23 24 25 26 28 29 39 40 41 42 43 44 45"/>
-      <Unknown index="16" dependencies="1 2 18 19 20 21 22 23 24 25 26 27 28 29 31 33 34 35 39 40 41 42 43 44 45"/>
-      <Unknown index="17" dependencies="18 19 20 21 22 45"/>
+      <Unknown index="13" dependencies="1 2 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 38 39 40 41 42 43 44 45 46 50 51 52 53 54 55 56"/>
+      <Unknown index="14" dependencies="1 2 18 19 20 21 22 23 24 25 26 27 28 29 30 31 32 33 34 35 38 39 40 41 42 43 44 45 46 50 51 52 53 54 55 56"/>
+      <Unknown index="15" dependencies="18 19 20 21 22 23 24 25 26 28 29 39 40 41 42 43 44 45 50 51 52 53 54 55 56"/>
+      <Unknown index="16" dependencies="1 2 18 19 20 21 22 23 24 25 26 27 28 29 31 33 34 35 39 40 41 42 43 44 45 50 51 52 53 54 55 56"/>
+      <Unknown index="17" dependencies="18 19 20 21 22 45 50 51 52 53 54"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
