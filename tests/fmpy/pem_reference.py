@@ -6,8 +6,8 @@ Written from the formulas of docs/geometry.md and docs/stiffness.md and nothing
 else, so it shares no code, no quadrature and no x-form with the Rust engine it checks.
 Default geometry: the reconstructed Table 1 (18/47, m = 3.5 mm, 20 deg, L = 20 mm); `Pair`
 takes profile shifts, tip alterations, a dedendum coefficient per gear and a centre distance
-(docs/geometry.md), with the foundation's theta_f from the rack alone (docs/stiffness.md,
-"Shifted profiles" and "Root").
+(docs/geometry.md), with the foundation's theta_f from the rack and the depth of each cutter's
+straight flank (docs/stiffness.md, "Shifted profiles" and "Root of each gear").
 """
 import math
 from scipy.integrate import quad
