@@ -136,9 +136,14 @@ fn a_corrupt_clock_in_a_snapshot_is_refused_before_any_work() {
     }
     let good = d.state();
     type Corruption = fn(&mut DynamicsState);
-    let corrupt: [(&str, Corruption); 11] = [
+    let corrupt: [(&str, Corruption); 13] = [
         ("time NaN", |s| s.time = f64::NAN),
         ("residual NaN", |s| s.time_residual = f64::INFINITY),
+        // A residual is below half an ulp of the time; a huge one puts the target anywhere.
+        ("residual huge", |s| s.time_residual = 1.18e195),
+        ("residual over an ulp", |s| {
+            s.time_residual = 4.0 * f64::EPSILON * s.time
+        }),
         ("anchor NaN", |s| s.grid_anchor_time = f64::NAN),
         ("grid step zero", |s| s.grid_step = 0.0),
         ("grid step negative", |s| s.grid_step = -1e-5),

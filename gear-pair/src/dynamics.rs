@@ -440,8 +440,13 @@ impl<S: MeshStiffness> GearDynamics<S> {
         // count at the integer limit would overflow on the next grid step.
         let behind = st.time - grid_time;
         let rounding = 2.0 * grid_snap(st.time);
+        // The residual is what the last rounding of the time lost, at most half an ulp of
+        // the time; a forged one of any size would move the target arbitrarily far from
+        // `time + h` (the whole steps up to it are not in the work budget).
+        let residual_ok = st.time_residual.abs() <= f64::EPSILON * st.time.abs();
         let clock_ok = target.is_finite()
             && residual.is_finite()
+            && residual_ok
             && grid_time.is_finite()
             && grid_step == max_step
             && st.grid.steps < MAX_EXACT_STEP_COUNT

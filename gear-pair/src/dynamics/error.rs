@@ -82,12 +82,13 @@ pub enum DynamicsError {
     /// The stiffness cells given to the model were built from another stiffness.
     #[error("the stiffness cells were built from another mesh stiffness")]
     ForeignCells,
-    /// The time or the step grid of the state is not usable (non-finite, a grid step other
+    /// The time or the step grid of the state is not usable (non-finite, a time residual over
+    /// half an ulp of the time, a grid step other
     /// than the model's `max_step`, a grid point ahead of the time or more than one grid step
     /// behind it, a step count beyond 2⁵³): a corrupt snapshot, or one of a model with another
     /// `max_step`, was restored. The step is refused before any work.
     #[error(
-        "the model's clock is corrupt (t = {time} s, residual {residual} s, grid point at \
+        "the model's clock is corrupt (t = {time} s, residual {residual:e} s, grid point at \
          {grid_time} s, grid step {grid_step} s); restore a valid state or initialize"
     )]
     InvalidClock {
