@@ -90,6 +90,31 @@ fn time(s: &Slave) -> f64 {
     unsafe { capi::instance_of::<GearFmu>(s.c) }.time()
 }
 
+/// `h`, shortened to `grid_steps` internal steps (`solver.max_step`) where the FMU would take
+/// it. A step the FMU accepts may cost up to the dynamics' work budget per internal step, so a
+/// request over thousands of them (a fuzzed `solver.max_step` of nanoseconds, a 1 s step) is
+/// legitimate work that outlasts the one-second timeout in the instrumented build. Bounding the
+/// request bounds every input's cost by the budget, so a timeout means code that escapes the
+/// budget. Steps the FMU refuses (not finite, not positive, beyond its absolute cap) pass as
+/// they are: the refusal is what is tested.
+fn bounded_step(s: &Slave, h: f64, grid_steps: f64) -> f64 {
+    let vr = pitted_gear_pair::fmu::vr("solver.max_step");
+    let mut max_step = f64::NAN;
+    if unsafe { (s.api.get_real)(s.c, &vr, 1, &mut max_step) } != OK {
+        return h;
+    }
+    let accepted = h.is_finite()
+        && h > 0.0
+        && max_step.is_finite()
+        && max_step > 0.0
+        && h / max_step <= pitted_gear_pair::dynamics::MAX_STEPS_PER_ADVANCE as f64;
+    if accepted {
+        h.min(grid_steps * max_step)
+    } else {
+        h
+    }
+}
+
 /// Deserializes and sets `blob`; the first status that is not OK, or OK.
 fn restore_checked(s: &Slave, blob: &[u8], what: &str) -> c_int {
     let mut st: C = std::ptr::null_mut();
@@ -150,7 +175,8 @@ pub fn snapshot_capi(data: &[u8]) {
             return;
         }
         assert_reals_finite(s, "restored outputs");
-        let h = 1.0 / 51_200.0;
+        // A forged state may spend the whole budget of every internal step: one or two per call.
+        let h = bounded_step(s, 1.0 / 51_200.0, 2.0);
         for _ in 0..3 {
             let status = s.step(time(s), h);
             assert_logged(s, status, "step after restore");
@@ -415,7 +441,8 @@ pub fn call_sequence(data: &[u8]) {
                     } else {
                         now
                     };
-                    (a.do_step)(s.c, t, b.step(), 1)
+                    let h = bounded_step(&s, b.step(), 16.0);
+                    (a.do_step)(s.c, t, h, 1)
                 }
                 11 => {
                     assert_reals_finite(&s, "fmi2GetReal");
