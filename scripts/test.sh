@@ -42,6 +42,12 @@ PGP_CDYLIB="$PWD/$SHIPPED_SO" cargo test -p pitted-gear-pair --test fmu_dlopen -
     --test robustness_fuzz --test robustness_load --test robustness_params --test robustness_rss \
     --test robustness_state --test snapshot_versions \
     || fail "C-API and robustness tests on $SHIPPED_SO"
+# The same for FMI 3.0: the misuse table and the C-API tests on the shipped FMI 3.0 binary
+# (tests/fmi3_support/ loads $PGP_CDYLIB_FMI3; a file that does not load fails them).
+SHIPPED_SO_FMI3=target/platforms/linux64/libpitted_gear_pair_fmi3.so
+step "the shipped linux64 FMI 3.0 binary through dlopen: misuse table and C-API tests (PGP_CDYLIB_FMI3)"
+PGP_CDYLIB_FMI3="$PWD/$SHIPPED_SO_FMI3" cargo test -p pitted-gear-pair --test fmi3_misuse --test fmi3_capi \
+    || fail "FMI 3.0 misuse and C-API tests on $SHIPPED_SO_FMI3"
 # ---- end of platforms -----------------------------------------------------------------------
 
 step "valgrind memcheck of the shipped FMU binary (scripts/valgrind.sh)"

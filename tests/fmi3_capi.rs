@@ -1,15 +1,16 @@
 //! The gear FMU's FMI 3.0 interface in-process: sample blocks equal to an FMI 2.0 run stepped
 //! at the sample rate bit for bit, the grid rule for other step lengths, the structural
-//! parameters and their refusals, the misuse table (every function in every state, NULLs,
-//! wrong nValues and value references), and FMU states.
+//! parameters and their refusals, NULLs, wrong nValues and value references, FMU states, the
+//! sampling warning (the misuse table of every function in every state is
+//! `tests/fmi3_misuse.rs`). In-process, or on the binary `$PGP_CDYLIB_FMI3` names.
 
 mod fmi3_support;
 #[path = "../fmi-glue/tests/support/mod.rs"]
 mod support;
 
-use fmi_glue::fmi3::{FMI3_FUNCTIONS, State3, capi};
+use fmi_glue::fmi3::{FMI3_FUNCTIONS, State3};
 use fmi_glue::guid;
-use fmi3_support::{ERROR, OK, Slave3, vr3};
+use fmi3_support::{ERROR, OK, Slave3, WARNING, vr3};
 use pitted_gear_pair::fmu::{DEFAULT_BLOCK_LENGTH, DEFAULT_SAMPLE_RATE, GearFmu, vr};
 use support::host::Slave;
 
@@ -246,17 +247,17 @@ fn wrong_value_references_types_counts_and_nulls_are_errors() {
     check(s.set_float64(&[vr3("pinion.w")], &[1.0]), "not settable");
     let mut x = 0.0;
     check(
-        unsafe { capi::get_float64::<GearFmu>(s.c, std::ptr::null(), 1, &mut x, 1) },
+        unsafe { (s.api.fmi3GetFloat64)(s.c, std::ptr::null(), 1, &mut x, 1) },
         "valueReferences is NULL",
     );
     let v = vr3("pinion.w");
     check(
-        unsafe { capi::get_float64::<GearFmu>(s.c, &v, 1, std::ptr::null_mut(), 1) },
+        unsafe { (s.api.fmi3GetFloat64)(s.c, &v, 1, std::ptr::null_mut(), 1) },
         "values is NULL",
     );
     check(
         unsafe {
-            capi::do_step::<GearFmu>(
+            (s.api.fmi3DoStep)(
                 s.c,
                 0.0,
                 0.01,
@@ -271,148 +272,24 @@ fn wrong_value_references_types_counts_and_nulls_are_errors() {
     );
     // n == 0 touches no pointer.
     assert_eq!(
-        unsafe { capi::get_float64::<GearFmu>(s.c, std::ptr::null(), 0, std::ptr::null_mut(), 0) },
+        unsafe { (s.api.fmi3GetFloat64)(s.c, std::ptr::null(), 0, std::ptr::null_mut(), 0) },
         OK
     );
     assert_eq!(
-        unsafe { capi::get_float64::<GearFmu>(std::ptr::null_mut(), &v, 1, &mut x, 1) },
+        unsafe { (s.api.fmi3GetFloat64)(std::ptr::null_mut(), &v, 1, &mut x, 1) },
         ERROR
     );
     // A type the model has no variable of.
-    let status = unsafe {
-        capi::no_such_type::<GearFmu>(
-            s.c,
-            "fmi3GetFloat32",
-            true,
-            fmi_glue::fmi3::Type3::Float32,
-            &v,
-            1,
-            1,
-        )
-    };
+    let mut x32 = 0.0f32;
+    let status = unsafe { (s.api.fmi3GetFloat32)(s.c, &v, 1, &mut x32, 1) };
     check(status, "is Float64, not Float32");
     // A wrong instantiation token is refused with the reason.
     let log = Slave3::try_new("{not-the-token}").err().unwrap().join("\n");
     assert!(log.contains("does not match"), "{log}");
 }
 
-/// Puts a fresh instance into state column `k` (Instantiated, Configuration, Initialization,
-/// Step, Terminated).
-fn in_state(k: usize) -> Slave3 {
-    let s = Slave3::new();
-    match k {
-        0 => {}
-        1 => assert_eq!(s.enter_configuration(), OK),
-        2 => assert_eq!(s.enter_init(0.0), OK),
-        3 => assert_eq!(s.initialize(), OK),
-        4 => {
-            assert_eq!(s.initialize(), OK);
-            assert_eq!(s.terminate(), OK);
-        }
-        _ => unreachable!(),
-    }
-    s
-}
-
-/// The FMI 3.0 co-simulation state table (`docs/2_3_common_states.adoc`, `4_2`), columns
-/// Instantiated, Configuration Mode, Initialization Mode, Step Mode, Terminated: `x` legal.
-const SPEC_TABLE: [(&str, &str); 12] = [
-    ("fmi3SetDebugLogging", "xxxxx"),
-    ("fmi3EnterConfigurationMode", "x--x-"),
-    ("fmi3ExitConfigurationMode", "-x---"),
-    ("fmi3EnterInitializationMode", "x----"),
-    ("fmi3ExitInitializationMode", "--x--"),
-    ("fmi3Terminate", "---x-"),
-    ("fmi3Reset", "xxxxx"),
-    ("fmi3GetFloat64", "xxxxx"),
-    ("fmi3SetFloat64", "xxxx-"),
-    ("fmi3GetFMUState", "xxxxx"),
-    ("fmi3SerializedFMUStateSize", "xxxxx"),
-    ("fmi3DoStep", "---x-"),
-];
-
-fn call(s: &Slave3, name: &str) -> i32 {
-    let c = s.c;
-    let tau = vr3("pinion.tau");
-    unsafe {
-        match name {
-            "fmi3SetDebugLogging" => capi::set_debug_logging::<GearFmu>(c, 1, 0, std::ptr::null()),
-            "fmi3EnterConfigurationMode" => capi::enter_configuration_mode::<GearFmu>(c),
-            "fmi3ExitConfigurationMode" => capi::exit_configuration_mode::<GearFmu>(c),
-            "fmi3EnterInitializationMode" => s.enter_init(0.0),
-            "fmi3ExitInitializationMode" => capi::exit_initialization_mode::<GearFmu>(c),
-            "fmi3Terminate" => capi::terminate::<GearFmu>(c),
-            "fmi3Reset" => capi::reset::<GearFmu>(c),
-            "fmi3GetFloat64" => s.get_float64(&[tau], 1).err().unwrap_or(OK),
-            "fmi3SetFloat64" => s.set_float64(&[tau], &[1.0]),
-            "fmi3GetFMUState" => {
-                let mut h = std::ptr::null_mut();
-                let r = capi::get_fmu_state::<GearFmu>(c, &mut h);
-                capi::free_fmu_state::<GearFmu>(c, &mut h);
-                r
-            }
-            "fmi3SerializedFMUStateSize" => {
-                let mut size = 0;
-                capi::serialized_fmu_state_size::<GearFmu>(c, std::ptr::null_mut(), &mut size)
-            }
-            "fmi3DoStep" => s.step(0.0, 0.01).0,
-            _ => unreachable!("{name}"),
-        }
-    }
-}
-
 #[test]
-fn every_function_in_every_state_follows_the_state_table() {
-    for (name, row) in SPEC_TABLE {
-        for (k, mark) in row.chars().enumerate() {
-            let s = in_state(k);
-            s.take_log();
-            let status = call(&s, name);
-            let illegal = s
-                .take_log()
-                .iter()
-                .any(|l| l.contains("illegal call sequence") && l.contains(name));
-            assert_eq!(
-                illegal,
-                mark == '-',
-                "{name} in state column {k} (status {status})"
-            );
-            if mark == '-' {
-                assert_eq!(status, ERROR, "{name} in column {k}");
-                assert_eq!(
-                    s.state(),
-                    State3::Terminated,
-                    "an illegal call ends in Terminated"
-                );
-            }
-        }
-    }
-    // Fatal: only fmi3FreeInstance (in Drop) is allowed.
-    for (name, _) in SPEC_TABLE {
-        let s = Slave3::new();
-        unsafe { capi::force_state::<GearFmu>(s.c, State3::Fatal) };
-        assert_eq!(call(&s, name), ERROR, "{name} after a fatal error");
-    }
-}
-
-#[test]
-fn unsupported_functions_are_refused_with_a_reason_and_change_nothing() {
-    let s = Slave3::new();
-    assert_eq!(s.initialize(), OK);
-    for name in [
-        "fmi3EnterEventMode",
-        "fmi3GetDirectionalDerivative",
-        "fmi3SetTime",
-    ] {
-        s.take_log();
-        assert_eq!(
-            unsafe { capi::unsupported::<GearFmu>(s.c, name, "because") },
-            ERROR
-        );
-        let log = s.take_log().join("\n");
-        assert!(log.contains(name) && log.contains("not supported"), "{log}");
-        assert_eq!(s.state(), State3::StepMode);
-    }
+fn the_75_function_names_are_distinct() {
     assert_eq!(FMI3_FUNCTIONS.len(), 75);
     let mut unique = FMI3_FUNCTIONS.to_vec();
     unique.sort_unstable();
@@ -461,4 +338,121 @@ fn a_state_taken_in_configuration_mode_with_a_new_length_restores() {
     assert_eq!(s.step(0.0, 64.0 / DEFAULT_SAMPLE_RATE).0, OK);
     assert_eq!(s.int32("block.count"), 64);
     assert!(s.get_float64(&[vr3("block.mesh.force")], 64).is_ok());
+}
+
+/// The warnings of one instance's log, as (status, category, message).
+fn warnings(s: &Slave3) -> Vec<(i32, String, String)> {
+    s.take_lines()
+        .into_iter()
+        .filter(|l| l.status == WARNING)
+        .map(|l| (l.status, l.category, l.message))
+        .collect()
+}
+
+#[test]
+fn a_coarse_scalar_step_warns_once_per_initialization_pointing_at_the_blocks() {
+    // Logging off: the warning is about the set-up and goes out anyway.
+    let s = Slave3::new();
+    assert_eq!(s.initialize(), OK);
+    let block = DEFAULT_BLOCK_LENGTH as f64 / DEFAULT_SAMPLE_RATE;
+    s.take_lines();
+    assert_eq!(s.step(0.0, block).0, OK, "a warning does not fail the step");
+    let w = warnings(&s);
+    assert_eq!(w.len(), 1, "{w:?}");
+    let (status, category, message) = &w[0];
+    assert_eq!((*status, category.as_str()), (WARNING, "logStatusWarning"));
+    for part in [
+        "fmi3DoStep: the communication step 0.01 s samples the scalar sensor.a_y at 100 Hz",
+        "Nyquist frequency 50 Hz lies below sensor.cutoff = 8000 Hz",
+        "Read block.sensor.a_y, which holds every sample at block.sample_rate = 51200 Hz",
+        "step at most 0.0000625 s",
+    ] {
+        assert!(message.contains(part), "`{part}` missing from: {message}");
+    }
+    assert!(!message.contains("block.sample_rate samples"), "{message}");
+    // Once: the next steps say nothing.
+    for k in 1..4 {
+        assert_eq!(s.step(k as f64 * block, block).0, OK);
+    }
+    assert_eq!(warnings(&s), []);
+    // A new initialization asks again.
+    assert_eq!(s.reset(), OK);
+    assert_eq!(s.initialize(), OK);
+    assert_eq!(s.step(0.0, block).0, OK);
+    assert_eq!(warnings(&s).len(), 1);
+}
+
+#[test]
+fn a_block_rate_below_twice_the_cutoff_warns_naming_the_structural_parameter() {
+    let fine = 1.0 / 51_200.0;
+    // Default blocks at a fine step: no warning at all.
+    let s = Slave3::new();
+    assert_eq!(s.initialize(), OK);
+    s.take_lines();
+    for k in 0..3 {
+        assert_eq!(s.step(k as f64 * fine, fine).0, OK);
+    }
+    assert_eq!(warnings(&s), []);
+    // 10 kHz blocks (Nyquist 5 kHz < 8 kHz) at the same fine step: only the blocks alias.
+    let s = Slave3::new();
+    assert_eq!(s.configure(64, 10_000.0), (OK, OK, OK));
+    assert_eq!(s.initialize(), OK);
+    s.take_lines();
+    for k in 0..3 {
+        assert_eq!(s.step(k as f64 * fine, fine).0, OK);
+    }
+    let w = warnings(&s);
+    assert_eq!(w.len(), 1, "{w:?}");
+    let (_, category, message) = &w[0];
+    assert_eq!(category, "logStatusWarning");
+    for part in [
+        "fmi3DoStep: block.sample_rate samples block.sensor.a_y at 10000 Hz",
+        "Nyquist frequency 5000 Hz lies below sensor.cutoff = 8000 Hz",
+        "Set block.sample_rate to at least 16000 Hz",
+    ] {
+        assert!(message.contains(part), "`{part}` missing from: {message}");
+    }
+    assert!(!message.contains("scalar"), "{message}");
+    // Both coarse: one message naming both.
+    let s = Slave3::new();
+    assert_eq!(s.configure(64, 10_000.0), (OK, OK, OK));
+    assert_eq!(s.initialize(), OK);
+    s.take_lines();
+    assert_eq!(s.step(0.0, 64.0 / 10_000.0).0, OK);
+    let w = warnings(&s);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(
+        w[0].2.contains("block.sample_rate samples")
+            && w[0]
+                .2
+                .contains("Also, the communication step 0.0064 s samples the scalar"),
+        "{}",
+        w[0].2
+    );
+    // A cutoff below half the block rate and the step's rate silences it.
+    let s = Slave3::new();
+    assert_eq!(s.configure(64, 10_000.0), (OK, OK, OK));
+    assert_eq!(s.set_float64(&[vr3("sensor.cutoff")], &[4000.0]), OK);
+    assert_eq!(s.initialize(), OK);
+    s.take_lines();
+    assert_eq!(s.step(0.0, 1e-4).0, OK);
+    assert_eq!(warnings(&s), []);
+}
+
+#[test]
+fn the_functions_driven_are_the_named_binarys_when_pgp_cdylib_fmi3_is_set() {
+    let api = fmi3_support::api3();
+    let own = fmi3_support::Api3::in_process();
+    let shipped = fmi3_support::driving_shipped_binary();
+    // Every function pointer, from the library or from this test binary, never a mixture.
+    assert_eq!(
+        api.fmi3DoStep as usize != own.fmi3DoStep as usize,
+        shipped,
+        "fmi3DoStep"
+    );
+    assert_eq!(
+        api.fmi3GetVersion as usize != own.fmi3GetVersion as usize,
+        shipped,
+        "fmi3GetVersion"
+    );
 }

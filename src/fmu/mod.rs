@@ -130,20 +130,76 @@ impl Default for GearFmu {
     }
 }
 
+/// "`sampled` at `rate` Hz, whose Nyquist frequency … lies below sensor.cutoff …" when
+/// `nyquist` (Hz) lies below the accelerometer filter's cutoff `cutoff` (Hz): the part of the
+/// sentence every sampling warning shares, FMI 2.0 and FMI 3.0 alike.
+fn aliasing(sampled: &str, rate: f64, nyquist: f64, cutoff: f64) -> Option<String> {
+    (nyquist < cutoff).then(|| {
+        format!(
+            "{sampled} at {rate} Hz, whose Nyquist frequency {nyquist} Hz lies below \
+             sensor.cutoff = {cutoff} Hz: the signal between them aliases into the band below."
+        )
+    })
+}
+
 /// The warning for a communication step `step` (s) whose Nyquist frequency lies below the
 /// accelerometer filter's cutoff `cutoff` (Hz), if it does.
 fn sampling_warning(step: f64, cutoff: f64) -> Option<String> {
-    let nyquist = 0.5 / step;
-    (nyquist < cutoff).then(|| {
+    aliasing(
+        &format!("the communication step {step} s samples sensor.a_y"),
+        1.0 / step,
+        0.5 / step,
+        cutoff,
+    )
+    .map(|w| {
         format!(
-            "the communication step {step} s samples sensor.a_y at {} Hz, whose Nyquist \
-             frequency {nyquist} Hz lies below sensor.cutoff = {cutoff} Hz: the signal between \
-             them aliases into the band below. Step at most {} s (e.g. 1/51200 s), or lower \
-             sensor.cutoff below half the sampling rate.",
-            1.0 / step,
+            "{w} Step at most {} s (e.g. 1/51200 s), or lower sensor.cutoff below half the \
+             sampling rate.",
             0.5 / cutoff
         )
     })
+}
+
+/// The FMI 3.0 warning, if any: `block.sensor.a_y` sampled at `sample_rate` (Hz) and the
+/// scalar `sensor.a_y` sampled at the communication step `step` (s), each judged against the
+/// cutoff `cutoff` (Hz) as under FMI 2.0; both findings in one message.
+fn sampling_warning_fmi3(step: f64, sample_rate: f64, cutoff: f64) -> Option<String> {
+    let block = aliasing(
+        "block.sample_rate samples block.sensor.a_y",
+        sample_rate,
+        0.5 * sample_rate,
+        cutoff,
+    )
+    .map(|w| {
+        format!(
+            "{w} Set block.sample_rate to at least {} Hz (e.g. 51200 Hz) in Configuration Mode, \
+             or lower sensor.cutoff below half of it.",
+            2.0 * cutoff
+        )
+    });
+    let scalar = aliasing(
+        &format!("the communication step {step} s samples the scalar sensor.a_y"),
+        1.0 / step,
+        0.5 / step,
+        cutoff,
+    )
+    .map(|w| {
+        let remedy = if block.is_none() {
+            format!(
+                "Read block.sensor.a_y, which holds every sample at block.sample_rate = \
+                 {sample_rate} Hz, or step at most {} s.",
+                0.5 / cutoff
+            )
+        } else {
+            format!("Step at most {} s.", 0.5 / cutoff)
+        };
+        format!("{w} {remedy}")
+    });
+    match (block, scalar) {
+        (None, None) => None,
+        (Some(w), None) | (None, Some(w)) => Some(w),
+        (Some(b), Some(s)) => Some(format!("{b} Also, {s}")),
+    }
 }
 
 /// Whether every output the host reads as a Real is finite (the states always are, once
@@ -614,6 +670,12 @@ impl Fmi3Model for GearFmu {
         self.blocks.configure()
     }
 
+    /// The blocks sample `sensor.a_y` at `block.sample_rate`, the scalar at the step: either
+    /// aliases what lies between its Nyquist frequency and the filter's cutoff.
+    fn communication_step_warning_fmi3(&self, step: f64) -> Option<String> {
+        sampling_warning_fmi3(step, self.blocks.sample_rate, self.dynamics.sensor.cutoff)
+    }
+
     fn do_step_fmi3(&mut self, time: f64, step: f64) -> Result<(), StepError> {
         self.step_blocks(time, step)
     }
@@ -659,5 +721,43 @@ mod tests {
         // Exactly at the limit the band is still whole.
         assert_eq!(sampling_warning(1.0 / 16_000.0, 8000.0), None);
         assert!(sampling_warning(1.0 / 15_999.0, 8000.0).is_some());
+    }
+
+    #[test]
+    fn fmi3_sampling_warning_judges_the_block_rate_and_the_scalar_step_apart() {
+        let block_step = 512.0 / 51_200.0;
+        // Fine blocks, fine step: nothing.
+        assert_eq!(
+            sampling_warning_fmi3(1.0 / 51_200.0, 51_200.0, 8000.0),
+            None
+        );
+        // Fine blocks, one block per step: only the scalar, pointing at the blocks.
+        let w = sampling_warning_fmi3(block_step, 51_200.0, 8000.0).expect("scalar aliases");
+        assert!(
+            w.contains("scalar sensor.a_y") && w.contains("Read block.sensor.a_y"),
+            "{w}"
+        );
+        assert!(!w.contains("block.sample_rate samples"), "{w}");
+        // Coarse blocks, fine step: only the blocks.
+        let w = sampling_warning_fmi3(1.0 / 51_200.0, 10_000.0, 8000.0).expect("blocks alias");
+        for part in [
+            "block.sample_rate samples",
+            "10000 Hz",
+            "5000 Hz",
+            "16000 Hz",
+        ] {
+            assert!(w.contains(part), "`{part}` missing from: {w}");
+        }
+        assert!(!w.contains("scalar"), "{w}");
+        // Both: one message naming both.
+        let w = sampling_warning_fmi3(1e-3, 1000.0, 8000.0).expect("both alias");
+        assert!(
+            w.contains("block.sample_rate samples") && w.contains("Also, the communication step")
+        );
+        // Exactly at the limit the band is whole.
+        assert_eq!(
+            sampling_warning_fmi3(1.0 / 16_000.0, 16_000.0, 8000.0),
+            None
+        );
     }
 }

@@ -79,11 +79,9 @@ unsafe fn guard<M: Fmi3Model>(
             Ok(status) => status,
             Err(failure) => {
                 inst.log(failure.status, &format!("{name}: {}", failure.message));
-                // An unsupported function is refused before it does anything, so it leaves
-                // the state alone; every other failure ends in Terminated.
-                if function.is_some() {
-                    inst.after_failure(failure.status);
-                }
+                // Unsupported functions too: the standard sends every fmi3Error in FMU State
+                // Settable to Terminated, and a master that goes on after one is at fault.
+                inst.after_failure(failure.status);
                 failure.status
             }
         }
@@ -294,8 +292,8 @@ pub unsafe fn free_instance<M: Fmi3Model>(c: Instance) {
     }));
 }
 
-/// A function this FMU does not provide: logs `reason` and returns `fmi3Error`, changing
-/// nothing.
+/// A function this FMU does not provide: logs `reason` and returns `fmi3Error`, which (as
+/// every fmi3Error) leaves the instance in Terminated; nothing else changes.
 ///
 /// # Safety
 /// `c` is NULL or a live instance of `M`.
@@ -458,7 +456,7 @@ pub unsafe fn set_string<M: Fmi3Model>(
     }
 }
 
-/// Get/Set of a type no variable of this model has (Float32, Int8, …, Binary, Clock):
+/// Get/Set of a type no variable of this model has (Float32, Int8, …, Binary):
 /// `n == 0` is a no-op; otherwise the value reference's real type is named.
 ///
 /// # Safety

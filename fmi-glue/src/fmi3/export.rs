@@ -817,7 +817,8 @@ macro_rules! export_fmi3 {
             }
         }
 
-        /// `fmi3GetClock`.
+        /// `fmi3GetClock`: not supported (the FMU has no clocks, and clocks are read and
+        /// set only in Event Mode, which it never enters); returns fmi3Error.
         ///
         /// # Safety
         /// `instance` is NULL or a live instance; pointers NULL or valid for their lengths.
@@ -825,24 +826,22 @@ macro_rules! export_fmi3 {
         #[allow(non_snake_case, clippy::too_many_arguments)]
         pub unsafe extern "C" fn fmi3GetClock(
             instance: *mut ::core::ffi::c_void,
-            vr: *const u32,
-            n_vr: usize,
+            _vr: *const u32,
+            _n_vr: usize,
             _values: *mut bool,
         ) -> ::core::ffi::c_int {
             unsafe {
-                $crate::fmi3::capi::no_such_type::<$model>(
+                $crate::fmi3::capi::unsupported::<$model>(
                     instance,
                     "fmi3GetClock",
-                    true,
-                    $crate::fmi3::Type3::Clock,
-                    vr,
-                    n_vr,
-                    n_vr,
+                    "the FMU has no clocks (fmi3GetClock belongs to Event Mode, and the FMU \
+                     declares hasEventMode=false)",
                 )
             }
         }
 
-        /// `fmi3SetClock`.
+        /// `fmi3SetClock`: not supported (the FMU has no clocks, and clocks are read and
+        /// set only in Event Mode, which it never enters); returns fmi3Error.
         ///
         /// # Safety
         /// `instance` is NULL or a live instance; pointers NULL or valid for their lengths.
@@ -850,19 +849,16 @@ macro_rules! export_fmi3 {
         #[allow(non_snake_case, clippy::too_many_arguments)]
         pub unsafe extern "C" fn fmi3SetClock(
             instance: *mut ::core::ffi::c_void,
-            vr: *const u32,
-            n_vr: usize,
+            _vr: *const u32,
+            _n_vr: usize,
             _values: *const u8,
         ) -> ::core::ffi::c_int {
             unsafe {
-                $crate::fmi3::capi::no_such_type::<$model>(
+                $crate::fmi3::capi::unsupported::<$model>(
                     instance,
                     "fmi3SetClock",
-                    false,
-                    $crate::fmi3::Type3::Clock,
-                    vr,
-                    n_vr,
-                    n_vr,
+                    "the FMU has no clocks (fmi3SetClock belongs to Event Mode, and the FMU \
+                     declares hasEventMode=false)",
                 )
             }
         }

@@ -84,6 +84,19 @@ pub fn type_of<M: Fmi3Model>(v: &Var3<M>) -> Type3 {
 
 const FMU_STATE_MAGIC: &[u8; 8] = b"FMI3SNAP";
 const FMU_STATE_VERSION: u32 = 1;
+/// Offset of the state-machine code in a serialized FMU state (after magic and version).
+const FMU_STATE_STATE_OFFSET: usize = 12;
+
+/// The state-machine state a serialized FMU state records, if `bytes` starts like one (the
+/// checksum is not checked). Lets a host that sees only the C API (a test driving a shipped
+/// binary) tell which state an instance is in: fmi3GetFMUState and fmi3SerializeFMUState are
+/// legal in every state but Fatal and change nothing.
+pub fn recorded_state(bytes: &[u8]) -> Option<State3> {
+    if bytes.get(..8)? != FMU_STATE_MAGIC {
+        return None;
+    }
+    State3::from_code(*bytes.get(FMU_STATE_STATE_OFFSET)?)
+}
 
 /// One instance of model `M` under FMI 3.0.
 pub struct Instance3<M: Fmi3Model> {
@@ -100,6 +113,8 @@ pub struct Instance3<M: Fmi3Model> {
     last_successful_time: f64,
     /// A step returned Discard; the next DoStep is refused until a state is restored or reset.
     discarded: bool,
+    /// Whether this initialization has made its first step (the sampling advice is asked once).
+    step_seen: bool,
     resource_dir: Option<PathBuf>,
     pub(crate) model: M,
     strings: Vec<CString>,
@@ -156,6 +171,7 @@ impl<M: Fmi3Model> Instance3<M> {
             stop_time: None,
             last_successful_time: 0.0,
             discarded: false,
+            step_seen: false,
             resource_dir,
             model,
             strings: Vec::new(),
@@ -265,6 +281,7 @@ impl<M: Fmi3Model> Instance3<M> {
             .map_err(|e| fail(e.message))?;
         self.state = State3::StepMode;
         self.discarded = false;
+        self.step_seen = false;
         Ok(Status::Ok)
     }
 
@@ -624,6 +641,20 @@ impl<M: Fmi3Model> Instance3<M> {
             )));
         }
         check_step(self.time, self.stop_time, tc, h)?;
+        if !self.step_seen {
+            self.step_seen = true;
+            if let Some(warning) = self.model.communication_step_warning_fmi3(h) {
+                // Sent whatever the debug-logging setting, as under FMI 2.0: it is about the
+                // user's set-up, and a user with logging off is the one who needs it.
+                send_log3(
+                    self.log_message,
+                    self.environment,
+                    Status::Warning,
+                    LOG_CATEGORIES[category_of(Status::Warning)].0,
+                    &format!("fmi3DoStep: {warning}"),
+                );
+            }
+        }
         match self.model.do_step_fmi3(tc, h) {
             Ok(()) => {
                 self.time = tc + h;
@@ -705,9 +736,10 @@ impl<M: Fmi3Model> Instance3<M> {
                 "format version {version}, this binary reads {FMU_STATE_VERSION}"
             )));
         }
-        let state = State3::from_code(body[12])
+        let code = body[FMU_STATE_STATE_OFFSET];
+        let state = State3::from_code(code)
             .filter(|s| *s != State3::Fatal)
-            .ok_or_else(|| bad(&format!("unknown state code {}", body[12])))?;
+            .ok_or_else(|| bad(&format!("unknown state code {code}")))?;
         let mut n = [0u8; 8];
         n.copy_from_slice(&body[13..21]);
         let n = usize::try_from(u64::from_le_bytes(n)).unwrap_or(usize::MAX);

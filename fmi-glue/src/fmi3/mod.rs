@@ -15,7 +15,7 @@ pub mod state;
 pub mod variable;
 
 pub use export::FMI3_FUNCTIONS;
-pub use instance::{Instance3, Type3};
+pub use instance::{Instance3, Type3, recorded_state};
 pub use state::{Function3, State3};
 pub use variable::{
     Fmi3Model, Kind3, Var3, Variable3, instantiation_token, lookup, value_reference,

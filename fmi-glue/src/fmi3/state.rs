@@ -4,8 +4,10 @@
 //! Entered: Instantiated, Configuration Mode, Initialization Mode, Step Mode, Terminated, and
 //! Fatal (a panic). Never entered because the glue declares neither `hasEventMode` nor tunable
 //! structural parameters nor `providesIntermediateUpdate`: Event Mode, Reconfiguration Mode,
-//! Intermediate Update Mode. A call that returns `fmi3Error` leaves the instance in Terminated,
-//! from where Get, the FMU-state functions, Reset and FreeInstance remain legal.
+//! Intermediate Update Mode. A call that returns `fmi3Error` leaves the instance in Terminated
+//! ("If any function called in super state FMU State Settable returns fmi3Error, the FMU
+//! enters state Terminated"), unsupported functions included, from where Get, the FMU-state
+//! functions, Reset and FreeInstance remain legal.
 
 /// States of one FMI 3.0 instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -128,7 +130,9 @@ impl Function3 {
             EnterInitializationMode => INST,
             ExitInitializationMode => INIT,
             Terminate => STEP,
-            Get => SETTABLE,
+            // Configuration Mode lists only Set (structural parameters) and
+            // ExitConfigurationMode among the value functions (`2_3_common_states.adoc`).
+            Get => INST | INIT | STEP | TERM,
             Set => INST | CONF | INIT | STEP,
             DoStep => STEP,
         }

@@ -140,6 +140,16 @@ pub trait Fmi3Model: Model {
     /// Mode's caller state (Terminated) and a reset restores the defaults.
     fn configure(&mut self) -> Result<(), ModelError>;
 
+    /// A warning about sampling under FMI 3.0 with communication step `step` (s), asked once
+    /// per initialization, at the first `fmi3DoStep`; `Some` is logged with status
+    /// `fmi3Warning` in category `logStatusWarning` whatever the debug-logging setting, and the
+    /// step goes on. The default is the FMI 2.0 advice,
+    /// [`Model::communication_step_warning`]; a model with array outputs sampled on a grid of
+    /// its own judges that grid too.
+    fn communication_step_warning_fmi3(&self, step: f64) -> Option<String> {
+        self.communication_step_warning(step)
+    }
+
     /// Advances by `step` from `time` under FMI 3.0 (the default: as under FMI 2.0).
     fn do_step_fmi3(&mut self, time: f64, step: f64) -> Result<(), StepError> {
         self.do_step(time, step)
