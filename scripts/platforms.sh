@@ -2,8 +2,9 @@
 # Every platform of the three FMUs (PittedGearPair, DcMotor, Load): installs the cross tools
 # from the registries, cross-builds linux64 (glibc 2.17), win64 and aarch64-linux, packs the
 # FMUs with all three binaries (fmu-build checks each binary and refuses to pack a bad one),
-# then runs the plain-C host of tests/c-host on each binary: natively, under wine and under
-# qemu-user, comparing every output with the linux64 run.
+# then runs the plain-C hosts of tests/c-host on each binary (fmu_host.c for the FMI 2.0
+# archives, fmu_host3.c for PittedGearPair-fmi3.fmu): natively, under wine and under
+# qemu-user, comparing every output with the x86_64 Linux run.
 #
 #   bash scripts/platforms.sh            # tools + build + pack + host (what scripts/test.sh runs)
 #   bash scripts/platforms.sh tools      # only install the tools and record their versions
@@ -183,6 +184,13 @@ host() {
     aarch64-linux-gnu-gcc "${cflags[@]}" -o "$h/fmu_host-aarch64-linux" tests/c-host/fmu_host.c -ldl \
         || die "aarch64 C host"
     x86_64-w64-mingw32-gcc "${cflags[@]}" -o "$h/fmu_host-win64.exe" tests/c-host/fmu_host.c || die "win64 C host"
+    # ---- FMI 3.0 C host: begin ----------------------------------------------------------
+    cc "${cflags[@]}" -o "$h/fmu_host3-linux64" tests/c-host/fmu_host3.c -ldl || die "native FMI 3.0 C host"
+    aarch64-linux-gnu-gcc "${cflags[@]}" -o "$h/fmu_host3-aarch64-linux" tests/c-host/fmu_host3.c -ldl \
+        || die "aarch64 FMI 3.0 C host"
+    x86_64-w64-mingw32-gcc "${cflags[@]}" -o "$h/fmu_host3-win64.exe" tests/c-host/fmu_host3.c \
+        || die "win64 FMI 3.0 C host"
+    # ---- FMI 3.0 C host: end ------------------------------------------------------------
     # Test-only: wine 8 lacks bcryptprimitives.dll (see the stub's header); beside the host exe,
     # where the Windows loader looks first.
     x86_64-w64-mingw32-gcc -std=c99 -O2 -Wall -Wextra -Werror -shared -o "$h/bcryptprimitives.dll" \
@@ -191,6 +199,7 @@ host() {
     python3 tests/c-host/run_hosts.py --hosts "$h" --work "$OUT/runs" --cargo-build-dir target/release \
         --facts "$OUT" --build-seconds "$OUT" \
         --fmu target/fmu/PittedGearPair.fmu --fmu target/fmu/DcMotor.fmu --fmu target/fmu/Load.fmu \
+        --fmu target/fmu/PittedGearPair-fmi3.fmu \
         || die "C host on every platform (tests/c-host/run_hosts.py)"
 }
 

@@ -17,33 +17,7 @@
  * hex, so that runs on other platforms can be compared bit for bit or within a tolerance.
  * Exit status 0 only if every call returned what the standard asks for.
  */
-#include <inttypes.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
-
-#ifdef _WIN32
-#include <windows.h>
-typedef HMODULE library_t;
-static library_t library_open(const char *path) { return LoadLibraryA(path); }
-static void *library_symbol(library_t lib, const char *name) {
-    return (void *)(uintptr_t)GetProcAddress(lib, name);
-}
-static void library_close(library_t lib) { FreeLibrary(lib); }
-static const char *library_error(void) {
-    static char message[64];
-    snprintf(message, sizeof message, "Windows error %lu", (unsigned long)GetLastError());
-    return message;
-}
-#else
-#include <dlfcn.h>
-typedef void *library_t;
-static library_t library_open(const char *path) { return dlopen(path, RTLD_NOW | RTLD_LOCAL); }
-static void *library_symbol(library_t lib, const char *name) { return dlsym(lib, name); }
-static void library_close(library_t lib) { dlclose(lib); }
-static const char *library_error(void) { return dlerror(); }
-#endif
+#include "host_common.h"
 
 /* The FMI 2.0 types this host needs, as fmi2TypesPlatform.h and fmi2FunctionTypes.h define
  * them (the standard headers are not vendored: the host checks the ABI, not a copy of it). */
@@ -109,18 +83,6 @@ typedef struct {
 #define MAX_VALUES 64
 #define STATE_STEPS 200
 
-static int failures;
-
-static void fail(const char *what, ...) {
-    va_list args;
-    va_start(args, what);
-    fputs("fmu_host: FAILED: ", stderr);
-    vfprintf(stderr, what, args);
-    fputc('\n', stderr);
-    va_end(args);
-    failures++;
-}
-
 static void expect(fmi2Status got, fmi2Status want, const char *call) {
     if (got != want) fail("%s returned status %d, expected %d", call, (int)got, (int)want);
 }
@@ -135,18 +97,6 @@ static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status
     vfprintf(stderr, message, args);
     fputc('\n', stderr);
     va_end(args);
-}
-
-static uint64_t bits_of(double x) {
-    uint64_t b;
-    memcpy(&b, &x, sizeof b);
-    return b;
-}
-
-static void *resolve(library_t lib, const char *name) {
-    void *f = library_symbol(lib, name);
-    if (!f) fail("%s is not exported", name);
-    return f;
 }
 
 /* Steps [first, first + count) from t = first * h, reading the outputs after each step into
@@ -173,12 +123,6 @@ static int run_steps(const Api *api, fmi2Component c, long first, long count, do
         }
     }
     return 0;
-}
-
-static int same_bits(const double *a, const double *b, size_t n) {
-    for (size_t i = 0; i < n; i++)
-        if (bits_of(a[i]) != bits_of(b[i])) return 0;
-    return 1;
 }
 
 int main(int argc, char **argv) {
@@ -223,18 +167,8 @@ int main(int argc, char **argv) {
         return 2;
     }
 
-    library_t lib = library_open(binary);
-    if (!lib) {
-        fprintf(stderr, "fmu_host: FAILED: cannot load %s: %s\n", binary, library_error());
-        return 1;
-    }
-    size_t exported = 0;
-    for (size_t i = 0; i < FUNCTION_COUNT; i++)
-        if (resolve(lib, FUNCTION_NAMES[i])) exported++;
-    if (exported != FUNCTION_COUNT) {
-        library_close(lib);
-        return 1;
-    }
+    library_t lib = load_exporting_all(binary, FUNCTION_NAMES, FUNCTION_COUNT);
+    if (!lib) return 1;
     Api api;
     api.GetTypesPlatform = (const char *(*)(void))resolve(lib, "fmi2GetTypesPlatform");
     api.GetVersion = (const char *(*)(void))resolve(lib, "fmi2GetVersion");

@@ -1,13 +1,17 @@
-"""Runs the plain-C host (tests/c-host/fmu_host.c) on every binary of every packed FMU and
-compares the outputs with the linux64 run: linux64 natively, win64 under wine, aarch64-linux
-under qemu-user. Standard library only, so it runs with any python3.
+"""Runs the plain-C hosts (tests/c-host/fmu_host.c for FMI 2.0 archives, fmu_host3.c for
+FMI 3.0 ones) on every binary of every packed FMU and compares the outputs with the native
+x86_64 Linux run: linux64 (FMI 3.0: x86_64-linux) natively, win64 (x86_64-windows) under wine,
+aarch64-linux under qemu-user. Standard library only, so it runs with any python3.
 
     python3 tests/c-host/run_hosts.py --fmu target/fmu/PittedGearPair.fmu ... \
         --hosts target/platforms/host --work target/platforms/runs [--cargo-build-dir target/release]
 
-Linux binaries must agree with linux64 bit for bit (the same IEEE arithmetic and the same
-glibc libm at run time); the win64 binary uses the MinGW C runtime's maths library instead, so
-each of its outputs must agree to 1e-9 of that output's largest magnitude in the run. With
+An FMI 3.0 archive is driven in sample blocks: every scalar Float64 output, every Float64
+array output (element by element) and the Int32 block.count after each block step.
+Linux binaries must agree with the x86_64 Linux run bit for bit (the same IEEE arithmetic and
+the same glibc libm at run time); the Windows binary uses the MinGW C runtime's maths library
+instead, so each of its outputs must agree to 1e-9 of that output's largest magnitude in the
+run (an array's elements share one magnitude). With
 --cargo-build-dir the binary of this machine's `cargo build --release` is run too and must
 agree bit for bit with the shipped linux64 binary. Before any comparison counts, the comparison
 itself is shown to fail on a copy of the reference with one bit flipped. Exits non-zero when a
@@ -18,6 +22,7 @@ host fails, a comparison fails, or a tool is missing. Writes a Markdown table of
 import argparse
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import xml.etree.ElementTree as ET
@@ -29,12 +34,20 @@ PITTING_SEVERE = 3
 
 
 def read_outputs(path):
-    """{(step, vr): (bits, value)} from the host's output file."""
+    """{(step, key): (bits, value)} from the host's output file; key is the value reference,
+    or "vr:index" for an array element."""
     rows = {}
     for line in Path(path).read_text().splitlines():
-        step, vr, bits, value = line.split()
-        rows[(int(step), int(vr))] = (bits, float(value))
+        step, key, bits, _ = line.split()
+        # The value from its bits: C runtimes spell NaN differently.
+        value = struct.unpack("<d", struct.pack("<Q", int(bits, 16)))[0]
+        rows[(int(step), key)] = (bits, value)
     return rows
+
+
+def variable(key):
+    """The value reference a row belongs to (array elements share their array's)."""
+    return key.split(":")[0]
 
 
 def compare(reference, candidate, tolerance):
@@ -51,12 +64,10 @@ def compare(reference, candidate, tolerance):
                     f"{candidate[key][1]!r} (bits {reference[key][0]} against {candidate[key][0]})"
                 )
         return None
-    scale = {}
-    for (_, vr), (_, value) in reference.items():
-        scale[vr] = max(scale.get(vr, 0.0), abs(value))
+    scale = scales(reference)
     worst = (0.0, None)
     for key, (_, ref) in reference.items():
-        err = abs(candidate[key][1] - ref) / (scale[key[1]] or 1.0)
+        err = differs(candidate[key][1], ref, scale[variable(key[1])])
         if not err <= worst[0]:
             worst = (err, key)
     if worst[0] > tolerance or worst[0] != worst[0]:
@@ -68,12 +79,29 @@ def compare(reference, candidate, tolerance):
     return None
 
 
-def worst_relative(reference, candidate):
+def scales(reference):
+    """The largest magnitude of each variable in the run (NaN padding of arrays ignored)."""
     scale = {}
-    for (_, vr), (_, value) in reference.items():
-        scale[vr] = max(scale.get(vr, 0.0), abs(value))
+    for (_, key), (_, value) in reference.items():
+        vr = variable(key)
+        if value == value:
+            scale[vr] = max(scale.get(vr, 0.0), abs(value))
+        else:
+            scale.setdefault(vr, 0.0)
+    return scale
+
+
+def differs(a, b, scale):
+    """Relative difference; NaN against NaN (an array's unused tail) counts as agreement."""
+    if a != a and b != b:
+        return 0.0
+    return abs(a - b) / (scale or 1.0)
+
+
+def worst_relative(reference, candidate):
+    scale = scales(reference)
     return max(
-        abs(candidate[k][1] - v) / (scale[k[1]] or 1.0) for k, (_, v) in reference.items()
+        differs(candidate[k][1], v, scale[variable(k[1])]) for k, (_, v) in reference.items()
     )
 
 
@@ -83,6 +111,34 @@ def flip_last_bit(src, dst):
     flipped = format(int(bits, 16) ^ 1, "016x")
     lines[len(lines) // 2] = f"{step} {vr} {flipped} {value}"
     Path(dst).write_text("\n".join(lines) + "\n")
+
+
+def fmi2_host_args(md):
+    """fmu_host arguments: every Real output, and the severe pitting level."""
+    host_args = []
+    for v in md.iter("ScalarVariable"):
+        if v.get("causality") == "output" and v.find("Real") is not None:
+            host_args += ["--out", v.get("valueReference")]
+        if v.get("name") == "pitting.level":
+            host_args += ["--int", f"{v.get('valueReference')}={PITTING_SEVERE}"]
+    return host_args
+
+
+def fmi3_host_args(md):
+    """fmu_host3 arguments: every Float64 output (arrays, sized by their structural
+    parameter's start, element by element), block.count, and the severe pitting level."""
+    host_args = []
+    for v in md.find("ModelVariables"):
+        vr, name = v.get("valueReference"), v.get("name")
+        if v.tag == "Float64" and v.get("causality") == "output":
+            host_args += ["--array" if v.find("Dimension") is not None else "--out", vr]
+        elif v.tag == "Int32" and v.get("causality") == "output" and name == "block.count":
+            host_args += ["--count", vr]
+        elif v.tag == "Int32" and name == "pitting.level":
+            host_args += ["--int", f"{vr}={PITTING_SEVERE}"]
+        elif v.tag == "UInt64" and name == "block.length":
+            host_args += ["--length", v.get("start")]
+    return host_args
 
 
 def win_path(path):
@@ -116,43 +172,47 @@ def main():
             unzipped = args.work / fmu.stem
             shutil.rmtree(unzipped, ignore_errors=True)
             z.extractall(unzipped)
-        guid = md.get("guid")
+        fmi3 = md.get("fmiVersion", "").startswith("3.")
+        label = fmu.stem
         ident = md.find("CoSimulation").get("modelIdentifier")
-        host_args = []
-        for v in md.iter("ScalarVariable"):
-            if v.get("causality") == "output" and v.find("Real") is not None:
-                host_args += ["--out", v.get("valueReference")]
-            if v.get("name") == "pitting.level":
-                host_args += ["--int", f"{v.get('valueReference')}={PITTING_SEVERE}"]
+        if fmi3:
+            identity, host, host_args = md.get("instantiationToken"), "fmu_host3", fmi3_host_args(md)
+            folders = {"linux64": "x86_64-linux", "aarch64-linux": "aarch64-linux", "win64": "x86_64-windows"}
+            lib = {"PittedGearPair": "pitted_gear_pair_fmi3"}.get(ident)
+        else:
+            identity, host, host_args = md.get("guid"), "fmu_host", fmi2_host_args(md)
+            folders = {"linux64": "linux64", "aarch64-linux": "aarch64-linux", "win64": "win64"}
+            lib = {"PittedGearPair": "pitted_gear_pair", "DcMotor": "dc_motor_fmu", "Load": "load_fmu"}.get(ident)
         binaries = unzipped / "binaries"
         runs = {
-            "linux64": [str(args.hosts / "fmu_host-linux64"), str(binaries / "linux64" / f"{ident}.so")],
+            "linux64": [str(args.hosts / f"{host}-linux64"), str(binaries / folders["linux64"] / f"{ident}.so")],
             "aarch64-linux": [
                 "qemu-aarch64", "-L", "/usr/aarch64-linux-gnu",
-                str(args.hosts / "fmu_host-aarch64-linux"),
-                str(binaries / "aarch64-linux" / f"{ident}.so"),
+                str(args.hosts / f"{host}-aarch64-linux"),
+                str(binaries / folders["aarch64-linux"] / f"{ident}.so"),
             ],
             "win64": [
-                "wine", str(args.hosts / "fmu_host-win64.exe"),
-                win_path(binaries / "win64" / f"{ident}.dll"),
+                "wine", str(args.hosts / f"{host}-win64.exe"),
+                win_path(binaries / folders["win64"] / f"{ident}.dll"),
             ],
         }
-        lib = {"PittedGearPair": "pitted_gear_pair", "DcMotor": "dc_motor_fmu", "Load": "load_fmu"}.get(ident)
-        if args.cargo_build_dir and lib:
+        # This machine's own cargo build of the FMI 2.0 binaries (the FMI 3.0 one is built on
+        # its own by fmu-build, so target/release may hold a development build with both sets).
+        if args.cargo_build_dir and lib and not fmi3:
             so = args.cargo_build_dir / f"lib{lib}.so"
             if so.is_file():
                 runs["linux64 (cargo build)"] = [str(args.hosts / "fmu_host-linux64"), str(so)]
         outputs = {}
         results = {}
         for name, cmd in runs.items():
-            out = args.work / f"{ident}-{name.split()[0]}{'-cargo' if 'cargo' in name else ''}.txt"
+            out = args.work / f"{label}-{name.split()[0]}{'-cargo' if 'cargo' in name else ''}.txt"
             host_out = win_path(out) if name == "win64" else str(out)
             proc = subprocess.run(
-                cmd + [guid, host_out] + host_args, env=env, capture_output=True, text=True,
+                cmd + [identity, host_out] + host_args, env=env, capture_output=True, text=True,
                 timeout=900,
             )
             if proc.returncode != 0:
-                msg = f"{ident} {name}: host exit {proc.returncode}: {proc.stderr.strip()[-2000:]}"
+                msg = f"{label} {name}: host exit {proc.returncode}: {proc.stderr.strip()[-2000:]}"
                 failures.append(msg)
                 results[name] = f"FAILED (exit {proc.returncode})"
                 print(msg, file=sys.stderr)
@@ -160,14 +220,14 @@ def main():
             print(proc.stdout.strip())
             outputs[name] = read_outputs(out)
         reference = outputs.get("linux64")
-        ref_file = args.work / f"{ident}-linux64.txt"
+        ref_file = args.work / f"{label}-linux64.txt"
         if reference is not None:
             # The comparison must be able to fail: one flipped bit in the reference copy.
-            flipped = args.work / f"{ident}-linux64-flipped.txt"
+            flipped = args.work / f"{label}-linux64-flipped.txt"
             flip_last_bit(ref_file, flipped)
             bad = read_outputs(flipped)
             if compare(reference, bad, None) is None:
-                failures.append(f"{ident}: the bitwise comparison missed a flipped bit")
+                failures.append(f"{label}: the bitwise comparison missed a flipped bit")
             results["linux64"] = f"OK, reference ({len(reference)} values)"
         for name, rows in outputs.items():
             if name == "linux64" or reference is None:
@@ -175,7 +235,7 @@ def main():
             tolerance = WIN64_TOLERANCE if name == "win64" else None
             verdict = compare(reference, rows, tolerance)
             if verdict:
-                failures.append(f"{ident} {name} against linux64: {verdict}")
+                failures.append(f"{label} {name} against linux64: {verdict}")
                 results[name] = f"FAILED: {verdict}"
             elif tolerance is None:
                 results[name] = "OK, bit-identical to linux64"
@@ -202,7 +262,7 @@ def main():
                 if s.is_file():
                     seconds = s.read_text().strip()
             table.append(
-                f"| {ident} | {name} | {facts.get('size_bytes', '')} | {facts.get('exports', '')} | "
+                f"| {label} | {name if not fmi3 else f'{name} ({folders[folder]})'} | {facts.get('size_bytes', '')} | {facts.get('exports', '')} | "
                 f"{facts.get('libraries', '')} | {facts.get('highest_glibc', '')} | "
                 f"{results.get(name, 'not run')} | {seconds} |"
             )
@@ -215,7 +275,7 @@ def main():
     if failures:
         print("\nrun_hosts.py: FAILED:\n  " + "\n  ".join(failures), file=sys.stderr)
         sys.exit(1)
-    print(f"\nrun_hosts.py: OK: {len(args.fmu)} FMUs on linux64, win64 (wine), aarch64-linux (qemu)")
+    print(f"\nrun_hosts.py: OK: {len(args.fmu)} FMUs on x86_64 Linux, Windows (wine), aarch64 Linux (qemu)")
 
 
 if __name__ == "__main__":
