@@ -257,7 +257,8 @@ def main():
                         k, _, v = line.partition("=")
                         facts[k] = v
             seconds = ""
-            if args.build_seconds and "cargo" not in name:
+            # build-seconds times the FMI 2.0 builds of a platform folder, not the FMI 3.0 one.
+            if args.build_seconds and "cargo" not in name and not fmi3:
                 s = args.build_seconds / folder / "build-seconds"
                 if s.is_file():
                     seconds = s.read_text().strip()
