@@ -48,9 +48,10 @@ tools() {
         if [[ $(id -u) == 0 ]]; then apt=(apt-get); elif sudo -n true 2>/dev/null; then apt=(sudo -n apt-get); fi
         [[ ${#apt[@]} -gt 0 ]] || die "missing Debian packages ${missing[*]}; install them as root: apt-get install ${missing[*]}"
         say "installing ${missing[*]} with apt-get"
+        # Lists first: stale ones install an older rustc-web (1.85 was seen) that cannot build
+        # this code, and the install itself succeeds, so a retry after a failure would not help.
+        "${apt[@]}" -o DPkg::Lock::Timeout=600 update -qq >/dev/null || die "apt-get update"
         "${apt[@]}" -o DPkg::Lock::Timeout=600 install -y -qq --no-install-recommends "${missing[@]}" >/dev/null \
-            || { "${apt[@]}" -o DPkg::Lock::Timeout=600 update -qq >/dev/null \
-                && "${apt[@]}" -o DPkg::Lock::Timeout=600 install -y -qq --no-install-recommends "${missing[@]}" >/dev/null; } \
             || die "apt-get install ${missing[*]}"
     fi
     if [[ "$(cargo-zigbuild --version 2>/dev/null)" != "cargo-zigbuild $CARGO_ZIGBUILD_VERSION" ]]; then
