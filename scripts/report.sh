@@ -21,14 +21,15 @@ step "build: the tvms and report_facts examples ($EXAMPLES_TARGET)"
 CARGO_TARGET_DIR=$EXAMPLES_TARGET cargo build --release --quiet --example tvms --example report_facts \
     || fail "cargo build --example tvms --example report_facts"
 
-# The report's own FMU (this machine's binary only), packed in a target directory of its own:
-# target/fmu/PittedGearPair.fmu is the all-platform archive of the test command, which a
-# linux64-only repack must not replace. fmu-build rebuilds the library whenever it runs, so it
-# runs only when the FMU is missing or older than one of the files it is built from
-# (make-style; `touch` a file to force it).
+# The report's own FMUs (this machine's binary only), packed in a target directory of its own:
+# target/fmu/ holds the all-platform archives of the test command, which a linux64-only repack
+# must not replace. fmu-build packs the FMI 2.0 and the FMI 3.0 archive together; the report
+# runs the FMI 3.0 one (a block of samples per doStep, the same samples as the FMI 2.0 one bit
+# for bit). fmu-build rebuilds the libraries whenever it runs, so it runs only when the FMU is
+# missing or older than one of the files it is built from (make-style; `touch` a file to force it).
 FMU_TARGET=target/report-fmu
-FMU=$FMU_TARGET/fmu/PittedGearPair.fmu
-inputs=(Cargo.toml Cargo.lock src gear-pair fmi-glue modelDescription fmu-build)
+FMU=$FMU_TARGET/fmu/PittedGearPair-fmi3.fmu
+inputs=(Cargo.toml Cargo.lock src gear-pair fmi-glue fmi3 modelDescription fmu-build)
 if [[ ! -f $FMU ]] || [[ -n "$(find "${inputs[@]}" -type f -newer "$FMU" -print -quit)" ]]; then
     step "build: FMU for this machine (CARGO_TARGET_DIR=$FMU_TARGET cargo run --release -p fmu-build)"
     CARGO_TARGET_DIR=$FMU_TARGET cargo run --release --quiet -p fmu-build || fail "fmu-build (packing $FMU)"

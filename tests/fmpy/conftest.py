@@ -1,5 +1,6 @@
 """Fixtures of the fmpy suite: the packed FMU (target/fmu/PittedGearPair.fmu, or $PGP_FMU),
-extracted once per session, and its parsed model description.
+extracted once per session, and its parsed model description; the FMI 3.0 archive beside it
+(target/fmu/PittedGearPair-fmi3.fmu, or $PGP_FMU3).
 
 A missing FMU is an error, not a skip, and any skip is turned into a failure at the end of the
 session: this suite exists to be run against the archive users get."""
@@ -24,6 +25,18 @@ def fmu_path() -> Path:
 @pytest.fixture(scope="session")
 def fmu_file() -> Path:
     path = fmu_path()
+    if not path.is_file():
+        pytest.fail(f"{path} does not exist: build it with `cargo run --release -p fmu-build`")
+    return path
+
+
+def fmu3_path() -> Path:
+    return Path(os.environ.get("PGP_FMU3", fmu_path().with_name("PittedGearPair-fmi3.fmu")))
+
+
+@pytest.fixture(scope="session")
+def fmu3_file() -> Path:
+    path = fmu3_path()
     if not path.is_file():
         pytest.fail(f"{path} does not exist: build it with `cargo run --release -p fmu-build`")
     return path

@@ -1,7 +1,8 @@
 """The report command's generator (tools/report/report.py) on a short setting: 1 s analysed
-after 0.5 s settling, run twice with different pit widths. Every figure must exist as a real
-PNG with content, the HTML must carry them inline, and the sideband table must be this run's
-numbers: equal to an independent fmpy run of the FMU, and changed by a pit parameter."""
+after 0.5 s settling, run twice with different pit widths, on the FMI 3.0 archive as
+scripts/report.sh runs it. Every figure must exist as a real PNG with content, the HTML must
+carry them inline, and the sideband table must be this run's numbers: equal to an independent
+fmpy run of the FMI 2.0 archive, and changed by a pit parameter."""
 
 from __future__ import annotations
 
@@ -46,10 +47,10 @@ def generate(out: Path, fmu: Path, *extra: str) -> dict:
 
 
 @pytest.fixture(scope="module")
-def runs(fmu_file, tmp_path_factory):
+def runs(fmu3_file, tmp_path_factory):
     a = tmp_path_factory.mktemp("report_default")
     b = tmp_path_factory.mktemp("report_narrow")
-    return {"default": (a, generate(a, fmu_file)), "narrow": (b, generate(b, fmu_file, "--a", "0.2"))}
+    return {"default": (a, generate(a, fmu3_file)), "narrow": (b, generate(b, fmu3_file, "--a", "0.2"))}
 
 
 def png_size(path: Path) -> tuple[int, int]:
@@ -103,6 +104,8 @@ def test_sideband_table_is_the_fmu_run(runs, unzipdir, md):
                        stop_time=(k0 + n) / FS, output_interval=1 / FS, output=["sensor.a_y"])
     x = np.asarray(res["sensor.a_y"][k0 : k0 + n], dtype=float)
     _, amp = amplitude_spectrum(x - x.mean(), FS)
+    assert "(FMI 3.0) run through fmpy" in (out / "report.md").read_text()
+    assert results["fmpy"]["severe"]["do_steps"] < 0.01 * (k0 + n)  # in blocks, not per sample
     table = {r["hz"]: r for r in results["sidebands"]}
     assert len(table) == 15
     report_md = (out / "report.md").read_text()

@@ -7,7 +7,9 @@ Stages (each prints one progress line):
   2. TVMS numbers: the `report_facts` example (geometry, pit-window edges) and the `tvms`
      example's CSV for the four levels and the u, a, b sweeps; windows and ratios from them.
   3. Spectra: `sensor.a_y` of the packed FMU run in fmpy for the four levels (settling time,
-     then the analysed duration at 51.2 kHz), the levels in parallel processes.
+     then the analysed duration at 51.2 kHz), the levels in parallel processes; the FMI 3.0
+     archive hands over a block of samples per doStep, the FMI 2.0 one a sample per doStep
+     (the same samples bit for bit).
   4. Sideband table and bar chart.
   5. report.md, report.html, results.json; a summary table on stdout.
 
@@ -209,17 +211,21 @@ def tvms_stage(args, out: Path, pit: dict) -> dict:
 
 def fmu_signal(job) -> tuple[np.ndarray, float, int]:
     """Worker (own process): `sensor.a_y` of one pitting level, the FMU stepped by the package's
-    runner (fmpy's `FMU2Slave` in communication steps of 1/fs, the way a user's acquisition
-    script would sample it; fmpy's `simulate_fmu` gives the same samples but its per-step
-    recording costs about a third more). Returns the samples after the settling time, the wall
-    time of the run and the number of doStep calls."""
-    from pittedgear.runner import Record, Runner
+    runner for its archive: on the FMI 3.0 archive fmpy's `FMU3Slave` in doSteps of a block of
+    samples (`block.sensor.a_y`), on the FMI 2.0 archive its `FMU2Slave` in communication steps
+    of 1/fs, the way a user's acquisition script would sample it. Both give the same samples bit
+    for bit. Returns the samples after the settling time, the wall time of the run and the
+    number of doStep calls."""
+    from pittedgear.runner import BlockRunner, Record, runner_for
 
     unzipdir, start_values, fs, settle, n = job
     record = Record(sample_rate=fs, transient=settle, duration=n / fs)
-    with Runner(unzipdir, instance_name="report") as runner:
+    with runner_for(unzipdir, instance_name="report") as runner:
         signals, wall = runner.run(start_values, record, ["sensor.a_y"])
-    return signals["sensor.a_y"], wall, record.skipped + n - 1
+        steps = record.skipped + n - 1
+        if isinstance(runner, BlockRunner):
+            steps = -(-steps // min(runner.block_length, steps))
+    return signals["sensor.a_y"], wall, steps
 
 
 def spectra_stage(args, pit: dict) -> dict:
@@ -231,14 +237,15 @@ def spectra_stage(args, pit: dict) -> dict:
             f"report: the spectra stage needs the packed FMU {fmu}, which does not exist; "
             "build it with `cargo run --release -p fmu-build` (scripts/report.sh does)")
     n = round(args.duration * args.fs)
-    progress(f"stage 3/5: spectra of sensor.a_y through the FMU in fmpy: 4 levels x "
-             f"{args.settle + args.duration:g} s at {args.fs:g} Hz "
-             f"({round((args.settle + args.duration) * args.fs)} doStep calls each, "
-             f"{args.jobs} processes)")
     t0 = time.perf_counter()
     tmp = tempfile.mkdtemp(prefix="pgp-report-")
     unzipdir = extract(str(fmu), tmp)
     md = read_model_description(unzipdir)
+    progress(f"stage 3/5: spectra of sensor.a_y through the FMU (FMI {md.fmiVersion}) in fmpy: 4 levels x "
+             f"{args.settle + args.duration:g} s at {args.fs:g} Hz "
+             f"({round((args.settle + args.duration) * args.fs)} samples each, "
+             + ("in blocks" if md.fmiVersion == "3.0" else "one doStep per sample")
+             + f", {args.jobs} processes)")
     sensor = {v.name: (v.start, v.unit or "") for v in md.modelVariables
               if v.name.startswith("sensor.") and v.causality == "parameter"}
     # Pit sizes go to the FMU only where they differ from the report's defaults (the paper's),
@@ -263,8 +270,9 @@ def spectra_stage(args, pit: dict) -> dict:
         freqs, amp = amplitude_spectrum(x - x.mean(), args.fs)
         spectra[lv] = amp
         per_level[lv] = {"seconds": seconds, "do_steps": steps, "us_per_step": 1e6 * seconds / steps,
+                         "us_per_sample": 1e6 * seconds / (round(args.settle * args.fs) + n - 1),
                          "rms": float(np.std(x)), "alias_peak": off_grid_peak(freqs, amp, (500.0, 2000.0))}
-    return {"freqs": freqs, "amp": spectra, "per_level": per_level, "seconds": wall,
+    return {"freqs": freqs, "amp": spectra, "per_level": per_level, "seconds": wall, "fmi_version": md.fmiVersion,
             "df": float(freqs[1]), "sensor": sensor, "load_average": load,
             "alias_check": {"sensor": ALIAS_CHECK_SENSOR, "seconds_analysed": check_n / args.fs,
                             **off_grid_peak(check_freqs, check_amp, (500.0, 2000.0))}}
@@ -586,13 +594,13 @@ def write_report(out: Path, args, pit: dict, tv: dict, spec: dict, table: list[d
                   + f" (healthy, {ac['seconds_analysed']:g} s analysed) brings it down to {fmt(ac['amplitude'])} m/s² "
                   f"at {ac['hz']:g} Hz, {pct(ac['relative_to_f_m'])} of the f_m line")
     sensor_text = ", ".join(f"`{k}` = {v[0]} {v[1]}".strip() for k, v in spec["sensor"].items()) or "no sensor parameters found"
-    speed = ", ".join(f"{x} {spl[x]['us_per_step']:.1f} µs" for x in LEVELS)
+    speed = ", ".join(f"{x} {spl[x]['us_per_sample']:.2f} µs ({spl[x]['do_steps']} doStep calls)" for x in LEVELS)
 
     md = f"""# PittedGearPair: the target paper reproduced
 
 This report was written by `bash scripts/report.sh` (generator `tools/report/report.py`); every
 number below comes from this run. The spectra were computed from the packed FMU
-`{Path(args.fmu).name}` run through fmpy, like a user's script would.
+`{Path(args.fmu).name}` (FMI {spec['fmi_version']}) run through fmpy, like a user's script would.
 
 ## The model and its parameters
 
@@ -703,7 +711,8 @@ Amplitudes of `sensor.a_y` [m/s²]:
 
 {markdown_table(["stage", "wall time"], time_rows)}
 
-fmpy cost per communication step (doStep + getReal of `sensor.a_y`, both through fmpy):
+Cost per sample of `sensor.a_y` through fmpy (initialization, doStep and reading the samples
+{"in blocks" if spec['fmi_version'] == "3.0" else "one doStep per sample"}, divided by the samples simulated):
 {speed}; {args.jobs} processes in parallel on {os.cpu_count()} cores; 1-minute load average
 {spec['load_average'][0]:.1f} before and {spec['load_average'][1]:.1f} after the spectra stage
 (other work on the machine slows this stage in proportion). Total: {sum(timings.values()):.1f} s.
@@ -747,7 +756,8 @@ img {{ max-width: 100%; }}
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", type=Path, default=REPO / "out" / "report")
-    p.add_argument("--fmu", type=Path, default=REPO / "target" / "fmu" / "PittedGearPair.fmu")
+    p.add_argument("--fmu", type=Path, default=REPO / "target" / "fmu" / "PittedGearPair-fmi3.fmu",
+                   help="the FMI 3.0 archive (sample blocks, the fast path) or the FMI 2.0 one")
     p.add_argument("--tvms-example", type=Path, default=REPO / "target" / "release" / "examples" / "tvms")
     p.add_argument("--facts-example", type=Path,
                    default=REPO / "target" / "release" / "examples" / "report_facts")

@@ -1,5 +1,6 @@
-"""Name-based access to one FMI 2.0 co-simulation instance through fmpy's `FMU2Slave`, a logger
-callback that records what the FMU says, and the extraction of an archive once per process.
+"""Name-based access to one FMI 2.0 co-simulation instance through fmpy's `FMU2Slave` (`Slave`) or
+one FMI 3.0 instance through its `FMU3Slave` (`Slave3`), a logger callback that records what the
+FMU says, and the extraction of an archive once per process.
 
 Everything here goes through fmpy's public API, the way a user's script would."""
 
@@ -20,6 +21,7 @@ from fmpy.fmi2 import (
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
+from fmpy.fmi3 import FMU3Slave
 from fmpy.logging import addLoggerProxy
 from fmpy.simulation import simulate_fmu
 
@@ -77,7 +79,51 @@ def make_callbacks(sink: LogSink) -> fmi2CallbackFunctions:
     return callbacks
 
 
-class Slave:
+class _ByName:
+    """Value references by variable name, from the model description (`self.vars`)."""
+
+    def _load(self, slave_class, unzipdir, md, instance_name: str, sink: LogSink | None, guid: str | None = None):
+        """Reads the model description (unless given) and loads the library."""
+        self.md = md if md is not None else read_model_description(str(unzipdir))
+        self.name = instance_name
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.sink = sink if sink is not None else LogSink()
+        self.fmu = slave_class(
+            guid=guid if guid is not None else self.md.guid,
+            unzipDirectory=str(unzipdir),
+            modelIdentifier=self.md.coSimulation.modelIdentifier,
+            instanceName=instance_name,
+        )
+        self.time = 0.0
+
+    def _instantiate(self, **kwargs):
+        try:
+            self.fmu.instantiate(**kwargs)
+        except Exception:
+            self.fmu.freeLibrary()
+            raise
+
+    @property
+    def variables(self) -> dict:
+        return self.vars
+
+    def vr(self, name: str) -> int:
+        return self.vars[name].valueReference
+
+    def vrs(self, names) -> list[int]:
+        return [self.vars[n].valueReference for n in names]
+
+    def get(self, name: str):
+        raise NotImplementedError
+
+    def get_many(self, names) -> np.ndarray:
+        return np.array([self.get(n) for n in names], dtype=float)
+
+    def free(self):
+        self.fmu.freeInstance()
+
+
+class Slave(_ByName):
     """One FMU2Slave of any FMI 2.0 co-simulation FMU, addressed by variable name (value
     references and types from its modelDescription.xml). The FMU's log messages end in
     `self.sink`."""
@@ -92,33 +138,9 @@ class Slave:
         sink: LogSink | None = None,
         guid: str | None = None,
     ):
-        self.md = md if md is not None else read_model_description(str(unzipdir))
-        self.name = instance_name
-        self.vars = {v.name: v for v in self.md.modelVariables}
-        self.sink = sink if sink is not None else LogSink()
-        self.fmu = FMU2Slave(
-            guid=guid if guid is not None else self.md.guid,
-            unzipDirectory=str(unzipdir),
-            modelIdentifier=self.md.coSimulation.modelIdentifier,
-            instanceName=instance_name,
-        )
+        self._load(FMU2Slave, unzipdir, md, instance_name, sink, guid)
         self._callbacks = make_callbacks(self.sink)
-        try:
-            self.fmu.instantiate(callbacks=self._callbacks, loggingOn=logging_on)
-        except Exception:
-            self.fmu.freeLibrary()
-            raise
-        self.time = 0.0
-
-    @property
-    def variables(self) -> dict:
-        return self.vars
-
-    def vr(self, name: str) -> int:
-        return self.vars[name].valueReference
-
-    def vrs(self, names) -> list[int]:
-        return [self.vars[n].valueReference for n in names]
+        self._instantiate(callbacks=self._callbacks, loggingOn=logging_on)
 
     def set(self, values: dict):
         for name, value in values.items():
@@ -142,9 +164,6 @@ class Slave:
             return self.fmu.getBoolean([v.valueReference])[0]
         return self.fmu.getString([v.valueReference])[0]
 
-    def get_many(self, names) -> np.ndarray:
-        return np.array([self.get(n) for n in names], dtype=float)
-
     def initialize(self, values: dict | None = None, start_time=0.0, stop_time=None):
         self.fmu.setupExperiment(startTime=start_time, stopTime=stop_time)
         if values:
@@ -157,15 +176,46 @@ class Slave:
         self.fmu.doStep(currentCommunicationPoint=self.time, communicationStepSize=h)
         self.time += h
 
-    def free(self):
-        self.fmu.freeInstance()
-
 
 class Gear(Slave):
     """One instance of the gear pair FMU, addressed by variable name."""
 
     def __init__(self, unzipdir, md=None, *, instance_name="gear", **kwargs):
         super().__init__(unzipdir, md, instance_name=instance_name, **kwargs)
+
+
+class Slave3(_ByName):
+    """One FMU3Slave of an FMI 3.0 co-simulation FMU, addressed by variable name, its log
+    messages in `self.sink`. FMI 3.0 hands each instance its own (non-variadic) logger, so unlike
+    FMI 2.0 under fmpy every instance can keep a sink of its own."""
+
+    #: fmpy's setter and getter per FMI 3.0 type of a scalar variable.
+    SETTERS = {"Float64": "setFloat64", "Int32": "setInt32", "Int64": "setInt64", "UInt64": "setUInt64",
+               "Boolean": "setBoolean", "String": "setString", "Enumeration": "setInt64"}
+    GETTERS = {k: "g" + v[1:] for k, v in SETTERS.items()}
+    CASTS = {"Float64": float, "Int32": int, "Int64": int, "UInt64": int, "Boolean": bool, "String": str,
+             "Enumeration": int}
+
+    def __init__(self, unzipdir, md=None, *, instance_name="instance", logging_on=False,
+                 sink: LogSink | None = None):
+        md = md if md is not None else read_model_description(str(unzipdir))
+        if md.fmiVersion != "3.0" or md.coSimulation is None:
+            raise ValueError(f"{unzipdir} is not an FMI 3.0 co-simulation FMU (fmiVersion {md.fmiVersion})")
+        self._load(FMU3Slave, unzipdir, md, instance_name, sink)
+
+        def log(env, status, category, message):
+            self.sink(env, instance_name.encode(), status, category, message)
+
+        self._instantiate(loggingOn=logging_on, logMessage=log)
+
+    def set(self, values: dict):
+        for name, value in values.items():
+            v = self.vars[name]
+            getattr(self.fmu, self.SETTERS[v.type])([v.valueReference], [self.CASTS[v.type](value)])
+
+    def get(self, name: str):
+        v = self.vars[name]
+        return getattr(self.fmu, self.GETTERS[v.type])([v.valueReference])[0]
 
 
 def simulate(unzipdir, md, **kwargs):
