@@ -1,5 +1,6 @@
-"""Fixtures of the sweep tests: the packed FMU (target/fmu/PittedGearPair.fmu, or $PGP_FMU),
-extracted once, and a runner for the direct single runs the sweeps are compared with.
+"""Fixtures of the sweep tests: the packed FMU (target/fmu/PittedGearPair.fmu, or $PGP_FMU) and
+the FMI 3.0 archive beside it (PittedGearPair-fmi3.fmu, or $PGP_FMU3), and a runner of the FMI
+2.0 archive for the direct single runs the sweeps are compared with.
 
 A missing FMU is an error, not a skip; nothing here skips."""
 
@@ -18,6 +19,14 @@ REPO = Path(__file__).resolve().parents[2]
 @pytest.fixture(scope="session")
 def fmu_file() -> Path:
     path = Path(os.environ.get("PGP_FMU", REPO / "target/fmu/PittedGearPair.fmu"))
+    if not path.is_file():
+        pytest.fail(f"{path} does not exist: build it with `cargo run --release -p fmu-build`")
+    return path
+
+
+@pytest.fixture(scope="session")
+def fmu3_file(fmu_file) -> Path:
+    path = Path(os.environ.get("PGP_FMU3", fmu_file.with_name("PittedGearPair-fmi3.fmu")))
     if not path.is_file():
         pytest.fail(f"{path} does not exist: build it with `cargo run --release -p fmu-build`")
     return path

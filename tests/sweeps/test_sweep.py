@@ -1,8 +1,9 @@
 """`pittedgear sweep` end to end: a small sweep (8 cases x 0.2 s) on a local cluster of two
-processes and through `--scheduler` on a real `dask scheduler` with two `dask worker`
-processes on 127.0.0.1, each stored signal compared bit for bit with a direct single run;
-labels and parameters; resume by content hash; a worker killed mid-sweep; a failed case; bad
-specs refused before any run."""
+processes, on the FMI 2.0 archive (a doStep per sample) and on the FMI 3.0 archive (blocks),
+and through `--scheduler` on a real `dask scheduler` with two `dask worker` processes on
+127.0.0.1, each stored signal compared bit for bit with a direct single run of the FMI 2.0
+archive; labels and parameters; resume by content hash without re-reading unchanged samples; a
+worker killed mid-sweep; cases that fail in the FMU; bad specs refused before any run."""
 
 from __future__ import annotations
 
@@ -116,6 +117,55 @@ def test_local_cluster_stores_what_a_direct_run_gives(local_store, direct):
     assert "8/8" in r.stderr and "case/s" in r.stderr, r.stderr  # the progress bar, with its rate and ETA
     ds = assert_equal_to_direct_runs(store, direct, ["sensor.a_y", "mesh.force"])
     assert len(set(ds.worker.values)) == 2  # both processes ran cases
+
+
+@pytest.fixture(scope="module")
+def block_store(fmu3_file, tmp_path_factory):
+    d = tmp_path_factory.mktemp("blocks")
+    spec = write_spec(d / "small.toml", SMALL, fmu3_file)
+    r = sweep(spec, "--out", d / "data.zarr", "--workers", 2, "--no-progress")
+    return spec, d / "data.zarr", r
+
+
+def test_the_fmi3_archive_stores_the_same_samples_in_blocks(block_store, local_store, direct):
+    _, store, r = block_store
+    assert "8 cases, 0 already done, 8 run, 0 failed" in r.stdout, r.stdout
+    ds = assert_equal_to_direct_runs(store, direct, ["sensor.a_y", "mesh.force"])
+    assert ds.attrs["fmi_version"] == "3.0" and ds.attrs["runner"] == "blocks" and ds.attrs["block_length"] > 1
+    ref = xr.open_zarr(local_store[1])
+    assert ref.attrs["fmi_version"] == "2.0" and ref.attrs["runner"] == "per sample"
+    for name in ("sensor.a_y", "mesh.force", "sideband", "mesh_harmonic", "rms", "kurtosis", "noise_seed",
+                 "signal_sha256"):
+        assert np.array_equal(ds[name].values, ref[name].values), name
+    # the same records, but another FMU file: other content hashes
+    assert not set(ds.case_hash.values) & set(ref.case_hash.values)
+
+
+def test_a_spec_without_fmu_takes_the_fmi3_archive(fmu_file, fmu3_file, tmp_path, monkeypatch):
+    from pittedgear.spec import default_fmu, load
+
+    fmus = tmp_path / "target" / "fmu"
+    fmus.mkdir(parents=True)
+    (fmus / fmu_file.name).symlink_to(fmu_file)
+    monkeypatch.delenv("PGP_FMU", raising=False)
+    monkeypatch.chdir(fmus)
+    assert default_fmu() == fmus / "PittedGearPair.fmu"  # the FMI 2.0 archive alone
+    (fmus / "PittedGearPair-fmi3.fmu").symlink_to(fmu3_file)
+    spec = tmp_path / "s.toml"
+    spec.write_text("duration = 0.1\n")
+    assert load(spec).fmu == fmus / "PittedGearPair-fmi3.fmu"
+
+
+def test_an_output_without_block_array_is_refused_on_the_fmi3_archive(fmu3_file, tmp_path):
+    from pittedgear.spec import SpecError, load
+    from pittedgear.sweep import prepare
+
+    path = tmp_path / "bad.toml"
+    path.write_text(f'fmu = "{fmu3_file}"\nduration = 0.1\noutputs = ["sensor.a_y", "gear.w"]\n')
+    with pytest.raises(SpecError) as e:
+        prepare(load(path))
+    assert e.value.problems == [("outputs", 3, e.value.problems[0][2])]
+    assert "'gear.w' has no block array in the FMI 3.0 archive" in e.value.problems[0][2]
 
 
 def test_labels_parameters_and_provenance(local_store, fmu_file):
@@ -263,22 +313,60 @@ def test_a_killed_worker_costs_only_its_case(cluster, direct, fmu_file, tmp_path
     assert len(cluster.worker_processes()) == 2
 
 
-def test_a_failing_case_is_recorded_and_the_sweep_goes_on(fmu_file, tmp_path, monkeypatch):
-    """A case the FMU refuses at run time. The spec check tries every layout before any run, so
-    to reach the workers with a misfitting layout the check is switched off here."""
+@pytest.mark.parametrize("archive", ["fmi2", "fmi3"])
+def test_a_failing_case_is_recorded_and_the_sweep_goes_on(archive, fmu_file, fmu3_file, tmp_path):
+    """A case the FMU fails at run time, through the command and the workers as any case: a
+    torque of 1e9 N.m passes the spec check (the FMU initializes with it) but runs the pinion
+    away, and the first doStep refuses to exceed its work budget."""
+    fmu = fmu3_file if archive == "fmi3" else fmu_file
+    spec_path = tmp_path / "fails.toml"
+    spec_path.write_text(f'fmu = "{fmu}"\nduration = 0.05\n[factors]\nlevel = ["slight"]\n'
+                         'torque = [20.0, 1e9, 25.0]\n')
+    r = sweep(spec_path, "--out", tmp_path / "f.zarr", "--workers", 1, "--no-progress", check=False)
+    assert r.returncode == 1, (r.stdout, r.stderr)
+    assert "3 cases, 0 already done, 2 run, 1 failed" in r.stdout, r.stdout
+    assert "case 1: CaseError:" in r.stderr and "needs more integrator steps than its budget" in r.stderr, r.stderr
+    ds = xr.open_zarr(tmp_path / "f.zarr")
+    assert list(ds.status.values) == [1, 2, 1]
+    assert "needs more integrator steps than its budget" in str(ds.error.values[1]), ds.error.values
+    assert np.isnan(ds["sensor.a_y"].values[1]).all()
+    assert np.isfinite(ds["sensor.a_y"].values[[0, 2]]).all()  # the case after it ran on the same worker
+    # a resume runs the failed case again (it fails again), and only it
+    r = sweep(spec_path, "--out", tmp_path / "f.zarr", "--workers", 1, "--no-progress", check=False)
+    assert r.returncode == 1 and "2 already done, 0 run, 1 failed" in r.stdout, r.stdout
+
+
+def test_resume_reads_no_samples_of_unchanged_cases(local_store, tmp_path, monkeypatch):
+    """A resume stats the chunk files of each stored case (O(cases) metadata) and hashes the
+    samples only of a case whose files changed since they were written; a copied store is
+    hashed once, then trusted again; --verify hashes everything."""
+    import shutil
+
     import pittedgear.sweep as sweep_module
     from pittedgear.spec import load
+    from pittedgear.sweep import prepare
 
-    spec_path = tmp_path / "fails.toml"
-    spec_path.write_text(f'fmu = "{fmu_file}"\nduration = 0.05\n[factors]\nlevel = ["slight"]\n'
-                         '[[factors.custom]]\nname = "too deep"\npits = "1.9, 10, 0.3, 0.2, 9"\n')
-    monkeypatch.setattr(sweep_module, "check_against_fmu", lambda *a: None)
-    summary = sweep_module.run(load(spec_path), tmp_path / "f.zarr", workers=1, progress=False)
-    assert summary.done == 1 and [i for i, _ in summary.failed] == [1], summary
-    ds = xr.open_zarr(tmp_path / "f.zarr")
-    assert list(ds.status.values) == [1, 2]
-    assert "not below the tooth half-thickness" in str(ds.error.values[1]), ds.error.values
-    assert np.isnan(ds["sensor.a_y"].values[1]).all() and np.isfinite(ds["sensor.a_y"].values[0]).all()
+    spec_path, store, _ = local_store
+    copy = tmp_path / "copy.zarr"
+    shutil.copytree(store, copy)
+    spec = load(spec_path)
+    _, case_list, _, _ = prepare(spec)
+    hashed = []
+    real_digest = sweep_module.signal_digest
+    monkeypatch.setattr(sweep_module, "signal_digest", lambda s: hashed.append(1) or real_digest(s))
+
+    def resume(**kw):
+        hashed.clear()
+        _, done = sweep_module._open_for_resume(copy, case_list, spec, **kw)
+        return int(done.sum()), len(hashed)
+
+    assert resume() == (8, 8)  # a copy: new inodes and times, every case hashed and found intact
+    assert resume() == (8, 0)  # its fingerprints renewed: no sample read
+    assert resume(verify=True) == (8, 8)
+    g = zarr.open_group(str(copy), mode="r+")
+    g["mesh.force"][5, 7] = 0.0  # behind the sweep's back
+    assert resume() == (7, 1)
+    assert resume() == (7, 1)  # still changed, still not done
 
 
 BAD_SPECS = [

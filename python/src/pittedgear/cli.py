@@ -20,6 +20,9 @@ def main(argv=None) -> int:
                                        "(default: a local cluster of processes)")
     s.add_argument("--workers", type=int, help="processes of the local cluster (default: one per core)")
     s.add_argument("--overwrite", action="store_true", help="replace a store that holds another sweep")
+    s.add_argument("--verify", action="store_true",
+                   help="on resume, re-hash every stored case's samples (default: only those whose chunk files "
+                        "changed since they were written)")
     s.add_argument("--no-progress", action="store_true", help="no progress bar")
     c = sub.add_parser("check", help="check a sweep spec against its FMU without running it")
     c.add_argument("spec", type=Path)
@@ -37,7 +40,7 @@ def main(argv=None) -> int:
         if args.workers is not None and args.workers < 1:
             p.error("--workers must be at least 1")
         summary = run(spec, args.out, scheduler=args.scheduler, workers=args.workers, overwrite=args.overwrite,
-                      progress=not args.no_progress)
+                      progress=not args.no_progress, verify=args.verify)
     except SpecError as e:
         print(f"pittedgear: bad spec, nothing was run:\n{e}", file=sys.stderr)
         return 2

@@ -2,7 +2,7 @@
 full before any case runs. Every mistake found is reported with the key and the line of the
 file it is on.
 
-    fmu = "target/fmu/PittedGearPair.fmu"  # relative to this file; default: the built FMU
+    fmu = "target/fmu/PittedGearPair-fmi3.fmu"  # relative to this file; default: the built FMU
     duration = 1.0          # s recorded per case
     transient = 0.5         # s simulated first and discarded
     sample_rate = 51200     # Hz; the communication step is 1/sample_rate
@@ -163,17 +163,23 @@ def find_line(lines: dict, key: tuple) -> int | None:
 # ---------------------------------------------------------------------------------------------
 
 
+#: The archives `cargo run -p fmu-build` packs, in the order a spec without `fmu` takes them:
+#: the FMI 3.0 one first (a block of samples per doStep), the FMI 2.0 one where it is alone.
+DEFAULT_ARCHIVES = ("PittedGearPair-fmi3.fmu", "PittedGearPair.fmu")
+
+
 def default_fmu() -> Path:
-    """$PGP_FMU, or target/fmu/PittedGearPair.fmu in the working directory or the nearest
-    directory above it that has one (the FMU `cargo run -p fmu-build` packs)."""
+    """$PGP_FMU, or target/fmu/PittedGearPair-fmi3.fmu (else target/fmu/PittedGearPair.fmu) in
+    the working directory or the nearest directory above it that has one."""
     if os.environ.get("PGP_FMU"):
         return Path(os.environ["PGP_FMU"])
     here = Path.cwd().resolve()
     for d in (here, *here.parents):
-        p = d / "target" / "fmu" / "PittedGearPair.fmu"
-        if p.is_file():
-            return p
-    return here / "target" / "fmu" / "PittedGearPair.fmu"
+        for name in DEFAULT_ARCHIVES:
+            p = d / "target" / "fmu" / name
+            if p.is_file():
+                return p
+    return here / "target" / "fmu" / DEFAULT_ARCHIVES[0]
 
 
 class _Reader:
@@ -446,16 +452,21 @@ def cases(spec: Spec, defaults: dict, fmu_sha256: str) -> list[Case]:
     return out
 
 
-def check_against_fmu(spec: Spec, md, initialize) -> None:
+def check_against_fmu(spec: Spec, md, initialize, block_outputs: list[str] | None = None) -> None:
     """The checks that need the FMU: outputs and parameters it has, and every layout the sweep
     will cut fits the tooth (the FMU's own initialization decides, through `initialize`, which
-    raises with the FMU's message). Preset pits are tried at the corners of their ranges."""
+    raises with the FMU's message). Preset pits are tried at the corners of their ranges.
+    `block_outputs`: the outputs an FMI 3.0 archive hands over in blocks (None for FMI 2.0)."""
     r = _Reader(spec.path, spec.lines)
     variables = {v.name: v for v in md.modelVariables}
     for o in spec.outputs:
         v = variables.get(o)
-        if v is None or v.causality != "output" or v.type != "Real":
+        if v is None or v.causality != "output" or v.type not in ("Real", "Float64") or getattr(v, "dimensions", None):
             r.bad(("outputs",), f"{o!r} is not a Real output of the FMU")
+        elif block_outputs is not None and o not in block_outputs:
+            r.bad(("outputs",), f"{o!r} has no block array in the FMI 3.0 archive (block outputs: "
+                  f"{', '.join(block_outputs)}); record it from the FMI 2.0 archive (`fmu = "
+                  f"\"…/PittedGearPair.fmu\"`), one doStep per sample")
     for k, value in spec.parameters.items():
         v = variables.get(k)
         if v is None or v.causality not in ("parameter", "input"):

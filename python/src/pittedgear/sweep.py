@@ -2,7 +2,8 @@
 
 Each worker process unpacks the FMU once (a worker plugin, so a worker that joins or is
 restarted after a crash gets it too) and runs every case it is given on one reused instance,
-reset between cases; no FMU instance crosses a process boundary, only start values go out and
+reset between cases: an FMI 3.0 archive through the block runner (a block of samples per
+doStep), an FMI 2.0 archive one doStep per sample, with the same samples bit for bit; no FMU instance crosses a process boundary, only start values go out and
 sample arrays come back. The client alone writes the store, one case at a time, as results
 arrive.
 
@@ -34,7 +35,9 @@ from .spectra import MESH_LINES, add_noise, features, sideband_lines
 from .spec import Case, Spec, SpecError, cases, check_against_fmu
 
 PENDING, DONE, FAILED = 0, 1, 2
-STORE_FORMAT = 1
+#: 2: per-case `chunk_stat`, the fingerprints of the stored signal chunks that let a resume skip
+#: re-reading them.
+STORE_FORMAT = 2
 PLUGIN = "pittedgear-fmu"
 PACKAGES = ("pittedgear", "fmpy", "numpy", "dask", "distributed", "zarr", "xarray")
 
@@ -62,14 +65,14 @@ class FmuPlugin(WorkerPlugin):
 
     def setup(self, worker=None):
         from .fmu import extract_fmu
-        from .runner import Runner
+        from .runner import runner_for
 
         self.dir = tempfile.mkdtemp(prefix="pittedgear-worker-")
         archive = Path(self.dir) / "model.fmu"
         archive.write_bytes(self.fmu_bytes)
         if hashlib.sha256(archive.read_bytes()).hexdigest() != self.fmu_sha256:
             raise RuntimeError("the FMU arrived damaged at the worker (sha256 differs)")
-        self.runner = Runner(extract_fmu(archive, Path(self.dir) / "unzipped"), instance_name="sweep")
+        self.runner = runner_for(extract_fmu(archive, Path(self.dir) / "unzipped"), instance_name="sweep")
         self.fmu_bytes = b""  # not kept twice in memory
 
     def teardown(self, worker=None):
@@ -142,14 +145,18 @@ def run_task(task: Task) -> dict:
 # The store
 
 
+REAL_TYPES = ("Real", "Float64")  # FMI 2.0, FMI 3.0
+INTEGER_TYPES = ("Integer", "Enumeration", "Int32", "Int64", "UInt64")
+
+
 def fmu_defaults(md) -> dict:
     out = {}
     for v in md.modelVariables:
-        if v.start is None:
+        if v.start is None or getattr(v, "dimensions", None):
             continue
-        if v.type == "Real":
+        if v.type in REAL_TYPES:
             out[v.name] = float(v.start)
-        elif v.type in ("Integer", "Enumeration"):
+        elif v.type in INTEGER_TYPES:
             out[v.name] = int(v.start)
         else:
             out[v.name] = v.start
@@ -225,7 +232,7 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
                 "kurtosis": (np.float64, math.nan)}
     for name, (dtype, fill) in per_case.items():
         arr(name, shape=(n,), dtype=dtype, dims=["case"], fill=fill, chunks=(n,), attrs={"coordinates": coords})
-    for name in ("error", "worker", "signal_sha256"):
+    for name in ("error", "worker", "signal_sha256", "chunk_stat"):
         arr(name, np.full(n, "", dtype=object), dims=["case"], dtype=str, attrs={"coordinates": coords})
     arr("sideband", shape=(n, len(lines)), dtype=np.float64, dims=["case", "line"], fill=math.nan,
         chunks=(n, len(lines)), attrs={"coordinates": coords, "units": "m/s2"})
@@ -242,7 +249,34 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
     return root
 
 
-def _open_for_resume(out: Path, case_list: list[Case], spec: Spec):
+def chunk_files(root, outputs, i: int) -> list[Path]:
+    """The files of the local store that hold case `i`'s samples of `outputs`."""
+    base = Path(root.store.root)
+    files = []
+    for o in outputs:
+        a = root[o]
+        encode = a.metadata.chunk_key_encoding.encode_chunk_key
+        files += [base / a.path / encode((i, j)) for j in range(-(-a.shape[1] // a.chunks[1]))]
+    return files
+
+
+def chunk_fingerprint(files: list[Path]) -> str:
+    """Size, inode, modification and change time (ns) of each file: any write to a file changes
+    its change time, which no program can set back (only the clock), so an unchanged
+    fingerprint means the bytes hashed when it was taken are still there. '' if one is missing."""
+    try:
+        return json.dumps([[st.st_size, st.st_ino, st.st_mtime_ns, st.st_ctime_ns]
+                           for st in (os.stat(f) for f in files)])
+    except OSError:
+        return ""
+
+
+def _open_for_resume(out: Path, case_list: list[Case], spec: Spec, *, verify: bool = False):
+    """Opens the store of this sweep and says which cases are done. A case counts as done when
+    its samples hash to its stored `signal_sha256`: taken as given where the fingerprint of its
+    chunk files is the one taken when they were written (a stat per file, no sample read),
+    re-hashed from the samples otherwise (or everywhere with `verify`), and its fingerprint
+    renewed when they still match (a copied store is re-hashed once)."""
     import zarr
 
     try:
@@ -252,15 +286,31 @@ def _open_for_resume(out: Path, case_list: list[Case], spec: Spec):
     except Exception as e:
         raise StoreMismatch(f"{out} exists but is not a sweep store this package can resume ({e}); "
                             "choose another --out or pass --overwrite") from None
+    fmt = root.attrs.get("store_format")
+    if fmt != STORE_FORMAT:
+        raise StoreMismatch(f"{out} is a sweep store of format {fmt}, this package writes format {STORE_FORMAT}; "
+                            "choose another --out or pass --overwrite")
     mine = np.asarray([c.hash for c in case_list], dtype=str)
-    if root.attrs.get("store_format") != STORE_FORMAT or stored.shape != mine.shape or not np.array_equal(stored, mine):
+    if stored.shape != mine.shape or not np.array_equal(stored, mine):
         raise StoreMismatch(f"{out} holds another sweep (its cases' content hashes differ from this spec's); "
                             "choose another --out or pass --overwrite")
     digests = root["signal_sha256"][...]
+    stats = root["chunk_stat"][...]
     done = np.zeros(len(case_list), dtype=bool)
+    renewed = False
     for i in np.flatnonzero(status == DONE):
+        files = chunk_files(root, spec.outputs, i)
+        now = chunk_fingerprint(files)
+        if now and now == stats[i] and not verify:
+            done[i] = True
+            continue
         signals = {o: root[o][i, :] for o in spec.outputs}
         done[i] = signal_digest(signals) == digests[i]
+        if done[i] and now != stats[i]:
+            stats[i] = now
+            renewed = True
+    if renewed:
+        root["chunk_stat"][...] = stats
     return root, done
 
 
@@ -283,6 +333,7 @@ def _write(root, spec: Spec, result: dict) -> None:
     root["worker"][i] = result.get("worker", "")
     root["error"][i] = ""
     root["signal_sha256"][i] = signal_digest(signals)
+    root["chunk_stat"][i] = chunk_fingerprint(chunk_files(root, spec.outputs, i))
     # Last: a case counts as done only once everything above is in the store.
     root["status"][i] = DONE
 
@@ -309,7 +360,7 @@ def prepare(spec: Spec):
     from fmpy import read_model_description
 
     from .fmu import extract_fmu, file_sha256
-    from .runner import Runner
+    from .runner import BlockRunner, runner_for
 
     if not spec.fmu.is_file():
         raise SpecError(spec.path, [("fmu", spec.line("fmu"),
@@ -319,8 +370,11 @@ def prepare(spec: Spec):
     try:
         unzipdir = extract_fmu(spec.fmu, tmp)
         md = read_model_description(unzipdir)
-        with Runner(unzipdir, md, instance_name="spec-check") as runner:
-            check_against_fmu(spec, md, runner.initialize_only)
+        with runner_for(unzipdir, md, instance_name="spec-check") as runner:
+            block_outputs = runner.block_outputs if isinstance(runner, BlockRunner) else None
+            check_against_fmu(spec, md, runner.initialize_only, block_outputs)
+            stepping = ({"runner": "blocks", "block_length": runner.block_length} if block_outputs is not None
+                        else {"runner": "per sample"})
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     defaults = fmu_defaults(md)
@@ -328,7 +382,7 @@ def prepare(spec: Spec):
     provenance = {
         "fmu_sha256": sha, "fmu_file": spec.fmu.name, "fmu_model_name": md.modelName, "fmu_guid": md.guid,
         "fmu_version": md.version or "", "fmu_generation_tool": md.generationTool or "",
-        "fmi_version": md.fmiVersion, "spec_file": spec.path.name, "spec_toml": spec.text,
+        "fmi_version": md.fmiVersion, **stepping, "spec_file": spec.path.name, "spec_toml": spec.text,
         "spec": {"duration": spec.duration, "transient": spec.transient, "sample_rate": spec.sample_rate,
                  "outputs": spec.outputs, "repetitions": spec.repetitions, "seed": spec.seed,
                  "levels": spec.levels, "speed_rpm": spec.speed_rpm, "torque": spec.torque,
@@ -343,13 +397,14 @@ def prepare(spec: Spec):
 
 
 def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | None = None,
-        overwrite: bool = False, progress: bool = True, log=print) -> Summary:
-    """Runs the sweep `spec` into the store `out` (resuming it if it holds this sweep)."""
+        overwrite: bool = False, progress: bool = True, verify: bool = False, log=print) -> Summary:
+    """Runs the sweep `spec` into the store `out` (resuming it if it holds this sweep; `verify`:
+    re-hash every stored case's samples instead of trusting unchanged chunk files)."""
     sha, case_list, provenance, z1 = prepare(spec)
     feature_output = "sensor.a_y" if "sensor.a_y" in spec.outputs else spec.outputs[0]
     out = Path(out)
     if out.exists() and not overwrite:
-        root, done = _open_for_resume(out, case_list, spec)
+        root, done = _open_for_resume(out, case_list, spec, verify=verify)
     else:
         if out.exists():
             shutil.rmtree(out)
