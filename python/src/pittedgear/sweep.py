@@ -116,17 +116,21 @@ def record_case(task: Task, runner) -> dict:
     from .runner import Record
 
     t0 = time.perf_counter()
+    t1 = t0
     try:
         signals, seconds = runner.run(task.values, Record(task.sample_rate, task.transient, task.duration),
                                       list(task.outputs))
+        t1 = time.perf_counter()
         signals = {name: add_noise(x, task.snr_db, task.noise_seed + k)
                    for k, (name, x) in enumerate(signals.items())}
         feats = features(signals[task.feature_output], task.sample_rate, task.mesh_hz, task.shaft_hz)
         error = ""
     except Exception as e:  # recorded with the case; the sweep goes on
         signals, feats, seconds, error = None, None, math.nan, f"{type(e).__name__}: {e}"
+    t2 = time.perf_counter()
     return {"index": task.index, "hash": task.hash, "signals": signals, "features": feats,
-            "seconds": seconds, "task_seconds": time.perf_counter() - t0, "error": error}
+            "seconds": seconds, "task_seconds": t2 - t0, "post_seconds": t2 - t1 if not error else 0.0,
+            "error": error}
 
 
 def run_task(task: Task) -> dict:
@@ -187,6 +191,15 @@ UNITS = {"pit_u": "mm", "pit_a": "mm", "pit_b": "mm", "pit_depth": "mm", "speed_
          "snr_db": "dB", "time": "s", "seconds": "s", "sideband_hz": "Hz", "rms": "m/s2"}
 
 
+def signal_codec():
+    """The signals' compression: LZ4 after byte shuffling (blosc) packs the gear pair's signals
+    as tightly as zarr's default (zstd) at about half the client's CPU time per case
+    (docs/benchmarks.md)."""
+    from zarr.codecs import BloscCodec
+
+    return BloscCodec(cname="lz4", clevel=5, shuffle="shuffle", typesize=8)
+
+
 def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feature_output: str):
     import zarr
 
@@ -194,7 +207,7 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
     root = zarr.open_group(str(out), mode="w", zarr_format=3)
     lines = sideband_lines(1.0, 0.0)
 
-    def arr(name, data=None, *, dims, dtype=None, shape=None, chunks=None, fill=None, attrs=None):
+    def arr(name, data=None, *, dims, dtype=None, shape=None, chunks=None, fill=None, attrs=None, compressors="auto"):
         if data is not None:
             data = np.asarray(data)
             a = root.create_array(name, shape=data.shape, dtype=data.dtype if dtype is None else dtype,
@@ -202,7 +215,7 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
             a[...] = data
         else:
             a = root.create_array(name, shape=shape, dtype=dtype, chunks=chunks or shape,
-                                  dimension_names=dims, fill_value=fill)
+                                  dimension_names=dims, fill_value=fill, compressors=compressors)
         a.attrs.update(attrs or {})
         if name.split("/")[-1] in UNITS:
             a.attrs["units"] = UNITS[name]
@@ -243,6 +256,7 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
     chunk_t = max(1, min(t, 1 << 17))
     for o in spec.outputs:
         arr(o, shape=(n, t), dtype=np.float64, dims=["case", "time"], fill=math.nan, chunks=(1, chunk_t),
+            compressors=signal_codec(),
             attrs={"coordinates": coords})
     root.attrs.update({**provenance, "store_format": STORE_FORMAT, "feature_output": feature_output,
                        "status_codes": {"pending": PENDING, "done": DONE, "failed": FAILED}})
@@ -314,28 +328,58 @@ def _open_for_resume(out: Path, case_list: list[Case], spec: Spec, *, verify: bo
     return root, done
 
 
-def _write(root, spec: Spec, result: dict) -> None:
-    i = result["index"]
-    if result["error"]:
-        root["error"][i] = result["error"]
-        root["worker"][i] = result.get("worker", "")
-        root["status"][i] = FAILED
-        return
-    signals, f = result["signals"], result["features"]
-    for o in spec.outputs:
-        root[o][i, :] = signals[o]
-    root["sideband"][i, :] = f["sideband"]
-    root["sideband_hz"][i, :] = f["sideband_hz"]
-    root["mesh_harmonic"][i, :] = f["mesh_harmonic"]
-    root["rms"][i] = f["rms"]
-    root["kurtosis"][i] = f["kurtosis"]
-    root["seconds"][i] = result["seconds"]
-    root["worker"][i] = result.get("worker", "")
-    root["error"][i] = ""
-    root["signal_sha256"][i] = signal_digest(signals)
-    root["chunk_stat"][i] = chunk_fingerprint(chunk_files(root, spec.outputs, i))
-    # Last: a case counts as done only once everything above is in the store.
-    root["status"][i] = DONE
+#: The per-case arrays besides the signals; `status` goes last in every flush.
+PER_CASE = ("error", "worker", "seconds", "rms", "kurtosis", "sideband", "sideband_hz", "mesh_harmonic",
+            "signal_sha256", "chunk_stat", "status")
+#: Longest time a finished case's per-case values wait in memory before they are flushed, s.
+FLUSH_SECONDS = 2.0
+
+
+class StoreWriter:
+    """Writes results into the store: each case's signals when it arrives (its own chunks), the
+    per-case values (status, features, hashes, …: one chunk each for all cases) gathered in
+    memory and flushed together, at most every FLUSH_SECONDS and at the end, `status` last. So a
+    case counts as done only once everything of it is in the store, and a sweep pays about a
+    dozen small chunk writes per flush instead of per case; a crash loses at most the cases
+    not yet flushed (a resume runs them again)."""
+
+    def __init__(self, root, spec: Spec):
+        self.root, self.spec = root, spec
+        self.meta = {name: root[name][...] for name in PER_CASE}
+        self.dirty = False
+        self.last_flush = -math.inf
+        self.write_seconds = 0.0
+
+    def add(self, result: dict) -> None:
+        t0 = time.perf_counter()
+        i, m = result["index"], self.meta
+        m["worker"][i] = result.get("worker", "")
+        if result["error"]:
+            m["error"][i] = result["error"]
+            m["status"][i] = FAILED
+        else:
+            signals, f = result["signals"], result["features"]
+            for o in self.spec.outputs:
+                self.root[o][i, :] = signals[o]
+            for name in ("sideband", "sideband_hz", "mesh_harmonic", "rms", "kurtosis"):
+                m[name][i] = f[name]
+            m["seconds"][i] = result["seconds"]
+            m["error"][i] = ""
+            m["signal_sha256"][i] = signal_digest(signals)
+            m["chunk_stat"][i] = chunk_fingerprint(chunk_files(self.root, self.spec.outputs, i))
+            m["status"][i] = DONE
+        self.dirty = True
+        if time.perf_counter() - self.last_flush >= FLUSH_SECONDS:
+            self.flush()
+        self.write_seconds += time.perf_counter() - t0
+
+    def flush(self) -> None:
+        if not self.dirty:
+            return
+        for name in PER_CASE:  # status last
+            self.root[name][...] = self.meta[name]
+        self.dirty = False
+        self.last_flush = time.perf_counter()
 
 
 # ---------------------------------------------------------------------------------------------
@@ -352,6 +396,8 @@ class Summary:
     task_seconds: float
     workers: int
     startup_seconds: float = 0.0  # of `seconds`: until the workers held the FMU
+    write_seconds: float = 0.0  # of `seconds`: the client writing the store
+    post_seconds: float = 0.0  # summed over the cases: noise and features, in the workers
 
 
 def prepare(spec: Spec):
@@ -415,8 +461,9 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
         log(f"resuming {out}: {skipped} of {len(case_list)} cases done (content hashes match), {len(todo)} to run")
     t0 = time.perf_counter()
     failed: list[tuple[int, str]] = []
-    sim = task = 0.0
+    sim = task = post = 0.0
     n_workers = 0
+    writer = StoreWriter(root, spec)
     startup = 0.0
     if todo:
         from distributed import Client, LocalCluster, as_completed
@@ -449,17 +496,19 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
                 except Exception as e:  # the case killed its worker every time it was tried
                     t = by_key[fut.key]
                     result = {"index": t.index, "hash": t.hash, "error": f"{type(e).__name__}: {e}"}
-                _write(root, spec, result)
+                writer.add(result)
                 if result["error"]:
                     failed.append((result["index"], result["error"]))
                     bar.write(f"case {result['index']} failed: {result['error']}")
                 else:
                     sim += result["seconds"]
                     task += result["task_seconds"]
+                    post += result["post_seconds"]
                 fut.release()
                 bar.update(1)
             bar.close()
         finally:
+            writer.flush()
             if scheduler:
                 try:  # an existing cluster outlives the sweep: its workers let go of the FMU
                     client.unregister_worker_plugin(PLUGIN)
@@ -479,4 +528,4 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
         zarr.consolidate_metadata(str(out))
     return Summary(cases=len(case_list), skipped=skipped, done=len(todo) - len(failed), failed=failed,
                    seconds=time.perf_counter() - t0, simulation_seconds=sim, task_seconds=task, workers=n_workers,
-                   startup_seconds=startup)
+                   startup_seconds=startup, write_seconds=writer.write_seconds, post_seconds=post)
