@@ -3,6 +3,7 @@ full before any case runs. Every mistake found is reported with the key and the 
 file it is on.
 
     fmu = "target/fmu/PittedGearPair-fmi3.fmu"  # relative to this file; default: the built FMU
+                            # (the FMI 3.0 archive, else the FMI 2.0 one; see below)
     duration = 1.0          # s recorded per case
     transient = 0.5         # s simulated first and discarded
     sample_rate = 51200     # Hz; the communication step is 1/sample_rate
@@ -27,6 +28,16 @@ file it is on.
 
     [parameters]            # more FMU start values, the same for every case
     "sensor.cutoff" = 8000.0
+
+The archive decides how the cases are stepped: an FMI 3.0 archive (`PittedGearPair-fmi3.fmu`)
+hands over a block of samples per doStep (`pittedgear.runner.BlockRunner`), an FMI 2.0 archive
+(`PittedGearPair.fmu`) one sample per doStep (`Runner`). Both store the same samples bit for
+bit; the blocks are about ten times faster from Python, but only `sensor.a_y`, `mesh.force`,
+`mesh.stiffness`, `mesh.dte` and `pinion.w` have block arrays, so a spec that records another
+output names the FMI 2.0 archive (the check says so). Without `fmu`, $PGP_FMU, else the nearest
+`target/fmu/` above the working directory: its FMI 3.0 archive, or its FMI 2.0 archive where
+the FMI 3.0 one is missing. The content hash of a case covers the FMU file, so a store written
+from one archive is not resumed from the other.
 """
 
 from __future__ import annotations
