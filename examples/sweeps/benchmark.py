@@ -2,7 +2,7 @@
 archive (one doStep per sample) and the FMI 3.0 archive (blocks), each on a local cluster of one
 worker and of two, in turns, `--repeats` times each; medians of the wall time, the speed-up,
 the sweep's own overhead per case and where it goes, and the time a resume of the finished
-store takes.
+store takes (trusting unchanged chunk files, and with --verify re-hashing every case's samples).
 
     PY="$(bash scripts/venv.sh)"
     "$PY" examples/sweeps/benchmark.py [--repeats 3] [--cases 64] [--duration 1.0] [--paths fmi2,fmi3]
@@ -13,7 +13,9 @@ simulation time. It is split into what the numbers can tell apart: in the worker
 features (`post`) and the rest of the task outside the FMU calls (`task`: reset, argument
 conversion); in the client, writing the store (`write`, on the two cores the workers use); the
 remainder is scheduling, moving the samples, the client's other work and workers idle at the
-end. Start-up (the local cluster's processes, the FMU sent to and unpacked by each worker) is
+end. The client's CPU time per case (its process, which also runs the local cluster's
+scheduler) is printed too: unlike the wall-time split it does not grow with the machine's load.
+Start-up (the local cluster's processes, the FMU sent to and unpacked by each worker) is
 reported apart. The machine's 1-minute load average is printed with each run: the numbers mean
 something only on an otherwise idle machine."""
 
@@ -21,6 +23,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import statistics
 import tempfile
 import time
@@ -77,6 +80,10 @@ def main(argv=None) -> int:
                 again = run(specs[path], store, workers=workers, progress=False, log=lambda m: None)
                 resume = time.perf_counter() - t
                 assert again.skipped == args.cases, again
+                t = time.perf_counter()
+                again = run(specs[path], store, workers=workers, progress=False, verify=True, log=lambda m: None)
+                verify = time.perf_counter() - t
+                assert again.skipped == args.cases, again
                 sim = xr.open_zarr(store).seconds.values
                 after = s.seconds - s.startup_seconds
                 overhead = (workers * after - sim.sum()) / args.cases
@@ -84,12 +91,14 @@ def main(argv=None) -> int:
                      "case": float(np.median(sim)), "overhead": overhead,
                      "post": s.post_seconds / args.cases,
                      "task": (s.task_seconds - s.simulation_seconds - s.post_seconds) / args.cases,
-                     "write": s.write_seconds / args.cases, "resume": resume, "load": (load_before, load_after)}
+                     "write": s.write_seconds / args.cases, "client_cpu": s.client_cpu_seconds / args.cases,
+                     "resume": resume, "verify": verify,
+                     "load": (load_before, load_after)}
                 x["rest"] = x["overhead"] - x["post"] - x["task"] - x["write"]
                 rows[path, workers].append(x)
                 print(f"repeat {r + 1}, {path}, {workers} worker(s): {wall:.2f} s ({x['startup']:.2f} s start-up), "
                       f"median case {x['case'] * 1000:.1f} ms, overhead {x['overhead'] * 1000:.1f} ms/case "
-                      f"({x['overhead'] / x['case']:.1%}), resume {resume:.2f} s, "
+                      f"({x['overhead'] / x['case']:.1%}), resume {resume:.2f} s (--verify {verify:.2f} s), "
                       f"load {load_before:.2f} -> {load_after:.2f}", flush=True)
 
     def med(path, w, k):
@@ -106,14 +115,17 @@ def main(argv=None) -> int:
                   f"overhead {med(path, w, 'overhead') * 1000:.1f} ms/case = "
                   f"{med(path, w, 'overhead') / med(path, w, 'case'):.1%} of a case "
                   f"(workers: post {med(path, w, 'post') * 1000:.1f}, task {med(path, w, 'task') * 1000:.1f}; "
-                  f"client: write {med(path, w, 'write') * 1000:.1f}; rest {med(path, w, 'rest') * 1000:.1f} ms); "
-                  f"resume of the finished store {med(path, w, 'resume'):.2f} s")
+                  f"client: write {med(path, w, 'write') * 1000:.1f}; rest {med(path, w, 'rest') * 1000:.1f} ms; "
+                  f"client CPU {med(path, w, 'client_cpu') * 1000:.1f} ms/case); "
+                  f"resume of the finished store {med(path, w, 'resume'):.2f} s (re-hashing every case, "
+                  f"--verify: {med(path, w, 'verify'):.2f} s)")
         print(f"  {path} speed-up 2 vs 1 workers: {med(path, 1, 'wall') / med(path, 2, 'wall'):.2f}x (wall), "
               f"{med(path, 1, 'after_start') / med(path, 2, 'after_start'):.2f}x (after start-up)")
     if len(paths) == 2:
         for w in (1, 2):
             print(f"  fmi2 / fmi3 with {w} worker(s): {med('fmi2', w, 'wall') / med('fmi3', w, 'wall'):.2f}x (wall), "
                   f"{med('fmi2', w, 'case') / med('fmi3', w, 'case'):.2f}x (median case)")
+    shutil.rmtree(tmp, ignore_errors=True)
     return 0
 
 

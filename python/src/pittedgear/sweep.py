@@ -398,6 +398,7 @@ class Summary:
     startup_seconds: float = 0.0  # of `seconds`: until the workers held the FMU
     write_seconds: float = 0.0  # of `seconds`: the client writing the store
     post_seconds: float = 0.0  # summed over the cases: noise and features, in the workers
+    client_cpu_seconds: float = 0.0  # CPU time of this process while cases ran (local cluster: with the scheduler)
 
 
 def prepare(spec: Spec):
@@ -488,6 +489,7 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
                           shaft_hz=c.speed_rpm / 60) for c in todo]
             futures = [client.submit(run_task, t, key=f"pittedgear-case-{t.hash}", pure=False) for t in tasks]
             by_key = {f.key: t for f, t in zip(futures, tasks)}
+            cpu0 = time.process_time()
             bar = tqdm(total=len(tasks), unit="case", disable=not progress, file=sys.stderr,
                        desc=f"sweep ({n_workers} workers)", smoothing=0.1)
             for fut in as_completed(futures):
@@ -507,6 +509,7 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
                 fut.release()
                 bar.update(1)
             bar.close()
+            cpu1 = time.process_time()
         finally:
             writer.flush()
             if scheduler:
@@ -528,4 +531,5 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
         zarr.consolidate_metadata(str(out))
     return Summary(cases=len(case_list), skipped=skipped, done=len(todo) - len(failed), failed=failed,
                    seconds=time.perf_counter() - t0, simulation_seconds=sim, task_seconds=task, workers=n_workers,
-                   startup_seconds=startup, write_seconds=writer.write_seconds, post_seconds=post)
+                   startup_seconds=startup, write_seconds=writer.write_seconds, post_seconds=post,
+                   client_cpu_seconds=cpu1 - cpu0 if todo else 0.0)
