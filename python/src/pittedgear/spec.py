@@ -32,7 +32,7 @@ file it is on.
 The archive decides how the cases are stepped: an FMI 3.0 archive (`PittedGearPair-fmi3.fmu`)
 hands over a block of samples per doStep (`pittedgear.runner.BlockRunner`), an FMI 2.0 archive
 (`PittedGearPair.fmu`) one sample per doStep (`Runner`). Both store the same samples bit for
-bit; the blocks are about ten times faster from Python, but only `sensor.a_y`, `mesh.force`,
+bit; the blocks are 8-11× faster from Python, but only `sensor.a_y`, `mesh.force`,
 `mesh.stiffness`, `mesh.dte` and `pinion.w` have block arrays, so a spec that records another
 output names the FMI 2.0 archive (the check says so). Without `fmu`, $PGP_FMU, else the nearest
 `target/fmu/` above the working directory: its FMI 3.0 archive, or its FMI 2.0 archive where
