@@ -2,7 +2,8 @@
 
 Each worker process unpacks the FMU once (a worker plugin, so a worker that joins or is
 restarted after a crash gets it too) and runs every case it is given on one reused instance,
-reset between cases; no FMU instance crosses a process boundary, only start values go out and
+reset between cases: an FMI 3.0 archive through the block runner (a block of samples per
+doStep), an FMI 2.0 archive one doStep per sample, with the same samples bit for bit; no FMU instance crosses a process boundary, only start values go out and
 sample arrays come back. The client alone writes the store, one case at a time, as results
 arrive.
 
@@ -34,7 +35,9 @@ from .spectra import MESH_LINES, add_noise, features, sideband_lines
 from .spec import Case, Spec, SpecError, cases, check_against_fmu
 
 PENDING, DONE, FAILED = 0, 1, 2
-STORE_FORMAT = 1
+#: 2: per-case `chunk_stat`, the fingerprints of the stored signal chunks that let a resume skip
+#: re-reading them.
+STORE_FORMAT = 2
 PLUGIN = "pittedgear-fmu"
 PACKAGES = ("pittedgear", "fmpy", "numpy", "dask", "distributed", "zarr", "xarray")
 
@@ -62,14 +65,14 @@ class FmuPlugin(WorkerPlugin):
 
     def setup(self, worker=None):
         from .fmu import extract_fmu
-        from .runner import Runner
+        from .runner import runner_for
 
         self.dir = tempfile.mkdtemp(prefix="pittedgear-worker-")
         archive = Path(self.dir) / "model.fmu"
         archive.write_bytes(self.fmu_bytes)
         if hashlib.sha256(archive.read_bytes()).hexdigest() != self.fmu_sha256:
             raise RuntimeError("the FMU arrived damaged at the worker (sha256 differs)")
-        self.runner = Runner(extract_fmu(archive, Path(self.dir) / "unzipped"), instance_name="sweep")
+        self.runner = runner_for(extract_fmu(archive, Path(self.dir) / "unzipped"), instance_name="sweep")
         self.fmu_bytes = b""  # not kept twice in memory
 
     def teardown(self, worker=None):
@@ -113,17 +116,21 @@ def record_case(task: Task, runner) -> dict:
     from .runner import Record
 
     t0 = time.perf_counter()
+    t1 = t0
     try:
         signals, seconds = runner.run(task.values, Record(task.sample_rate, task.transient, task.duration),
                                       list(task.outputs))
+        t1 = time.perf_counter()
         signals = {name: add_noise(x, task.snr_db, task.noise_seed + k)
                    for k, (name, x) in enumerate(signals.items())}
         feats = features(signals[task.feature_output], task.sample_rate, task.mesh_hz, task.shaft_hz)
         error = ""
     except Exception as e:  # recorded with the case; the sweep goes on
         signals, feats, seconds, error = None, None, math.nan, f"{type(e).__name__}: {e}"
+    t2 = time.perf_counter()
     return {"index": task.index, "hash": task.hash, "signals": signals, "features": feats,
-            "seconds": seconds, "task_seconds": time.perf_counter() - t0, "error": error}
+            "seconds": seconds, "task_seconds": t2 - t0, "post_seconds": t2 - t1 if not error else 0.0,
+            "error": error}
 
 
 def run_task(task: Task) -> dict:
@@ -142,14 +149,18 @@ def run_task(task: Task) -> dict:
 # The store
 
 
+REAL_TYPES = ("Real", "Float64")  # FMI 2.0, FMI 3.0
+INTEGER_TYPES = ("Integer", "Enumeration", "Int32", "Int64", "UInt64")
+
+
 def fmu_defaults(md) -> dict:
     out = {}
     for v in md.modelVariables:
-        if v.start is None:
+        if v.start is None or getattr(v, "dimensions", None):
             continue
-        if v.type == "Real":
+        if v.type in REAL_TYPES:
             out[v.name] = float(v.start)
-        elif v.type in ("Integer", "Enumeration"):
+        elif v.type in INTEGER_TYPES:
             out[v.name] = int(v.start)
         else:
             out[v.name] = v.start
@@ -180,6 +191,15 @@ UNITS = {"pit_u": "mm", "pit_a": "mm", "pit_b": "mm", "pit_depth": "mm", "speed_
          "snr_db": "dB", "time": "s", "seconds": "s", "sideband_hz": "Hz", "rms": "m/s2"}
 
 
+def signal_codec():
+    """The signals' compression: LZ4 after byte shuffling (blosc) packs the gear pair's signals
+    as tightly as zarr's default (zstd) at about half the client's CPU time per case
+    (docs/benchmarks.md)."""
+    from zarr.codecs import BloscCodec
+
+    return BloscCodec(cname="lz4", clevel=5, shuffle="shuffle", typesize=8)
+
+
 def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feature_output: str):
     import zarr
 
@@ -187,7 +207,7 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
     root = zarr.open_group(str(out), mode="w", zarr_format=3)
     lines = sideband_lines(1.0, 0.0)
 
-    def arr(name, data=None, *, dims, dtype=None, shape=None, chunks=None, fill=None, attrs=None):
+    def arr(name, data=None, *, dims, dtype=None, shape=None, chunks=None, fill=None, attrs=None, compressors="auto"):
         if data is not None:
             data = np.asarray(data)
             a = root.create_array(name, shape=data.shape, dtype=data.dtype if dtype is None else dtype,
@@ -195,7 +215,7 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
             a[...] = data
         else:
             a = root.create_array(name, shape=shape, dtype=dtype, chunks=chunks or shape,
-                                  dimension_names=dims, fill_value=fill)
+                                  dimension_names=dims, fill_value=fill, compressors=compressors)
         a.attrs.update(attrs or {})
         if name.split("/")[-1] in UNITS:
             a.attrs["units"] = UNITS[name]
@@ -225,7 +245,7 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
                 "kurtosis": (np.float64, math.nan)}
     for name, (dtype, fill) in per_case.items():
         arr(name, shape=(n,), dtype=dtype, dims=["case"], fill=fill, chunks=(n,), attrs={"coordinates": coords})
-    for name in ("error", "worker", "signal_sha256"):
+    for name in ("error", "worker", "signal_sha256", "chunk_stat"):
         arr(name, np.full(n, "", dtype=object), dims=["case"], dtype=str, attrs={"coordinates": coords})
     arr("sideband", shape=(n, len(lines)), dtype=np.float64, dims=["case", "line"], fill=math.nan,
         chunks=(n, len(lines)), attrs={"coordinates": coords, "units": "m/s2"})
@@ -236,13 +256,41 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
     chunk_t = max(1, min(t, 1 << 17))
     for o in spec.outputs:
         arr(o, shape=(n, t), dtype=np.float64, dims=["case", "time"], fill=math.nan, chunks=(1, chunk_t),
+            compressors=signal_codec(),
             attrs={"coordinates": coords})
     root.attrs.update({**provenance, "store_format": STORE_FORMAT, "feature_output": feature_output,
                        "status_codes": {"pending": PENDING, "done": DONE, "failed": FAILED}})
     return root
 
 
-def _open_for_resume(out: Path, case_list: list[Case], spec: Spec):
+def chunk_files(root, outputs, i: int) -> list[Path]:
+    """The files of the local store that hold case `i`'s samples of `outputs`."""
+    base = Path(root.store.root)
+    files = []
+    for o in outputs:
+        a = root[o]
+        encode = a.metadata.chunk_key_encoding.encode_chunk_key
+        files += [base / a.path / encode((i, j)) for j in range(-(-a.shape[1] // a.chunks[1]))]
+    return files
+
+
+def chunk_fingerprint(files: list[Path]) -> str:
+    """Size, inode, modification and change time (ns) of each file: any write to a file changes
+    its change time, which no program can set back (only the clock), so an unchanged
+    fingerprint means the bytes hashed when it was taken are still there. '' if one is missing."""
+    try:
+        return json.dumps([[st.st_size, st.st_ino, st.st_mtime_ns, st.st_ctime_ns]
+                           for st in (os.stat(f) for f in files)])
+    except OSError:
+        return ""
+
+
+def _open_for_resume(out: Path, case_list: list[Case], spec: Spec, *, verify: bool = False):
+    """Opens the store of this sweep and says which cases are done. A case counts as done when
+    its samples hash to its stored `signal_sha256`: taken as given where the fingerprint of its
+    chunk files is the one taken when they were written (a stat per file, no sample read),
+    re-hashed from the samples otherwise (or everywhere with `verify`), and its fingerprint
+    renewed when they still match (a copied store is re-hashed once)."""
     import zarr
 
     try:
@@ -252,39 +300,86 @@ def _open_for_resume(out: Path, case_list: list[Case], spec: Spec):
     except Exception as e:
         raise StoreMismatch(f"{out} exists but is not a sweep store this package can resume ({e}); "
                             "choose another --out or pass --overwrite") from None
+    fmt = root.attrs.get("store_format")
+    if fmt != STORE_FORMAT:
+        raise StoreMismatch(f"{out} is a sweep store of format {fmt}, this package writes format {STORE_FORMAT}; "
+                            "choose another --out or pass --overwrite")
     mine = np.asarray([c.hash for c in case_list], dtype=str)
-    if root.attrs.get("store_format") != STORE_FORMAT or stored.shape != mine.shape or not np.array_equal(stored, mine):
+    if stored.shape != mine.shape or not np.array_equal(stored, mine):
         raise StoreMismatch(f"{out} holds another sweep (its cases' content hashes differ from this spec's); "
                             "choose another --out or pass --overwrite")
     digests = root["signal_sha256"][...]
+    stats = root["chunk_stat"][...]
     done = np.zeros(len(case_list), dtype=bool)
+    renewed = False
     for i in np.flatnonzero(status == DONE):
+        files = chunk_files(root, spec.outputs, i)
+        now = chunk_fingerprint(files)
+        if now and now == stats[i] and not verify:
+            done[i] = True
+            continue
         signals = {o: root[o][i, :] for o in spec.outputs}
         done[i] = signal_digest(signals) == digests[i]
+        if done[i] and now != stats[i]:
+            stats[i] = now
+            renewed = True
+    if renewed:
+        root["chunk_stat"][...] = stats
     return root, done
 
 
-def _write(root, spec: Spec, result: dict) -> None:
-    i = result["index"]
-    if result["error"]:
-        root["error"][i] = result["error"]
-        root["worker"][i] = result.get("worker", "")
-        root["status"][i] = FAILED
-        return
-    signals, f = result["signals"], result["features"]
-    for o in spec.outputs:
-        root[o][i, :] = signals[o]
-    root["sideband"][i, :] = f["sideband"]
-    root["sideband_hz"][i, :] = f["sideband_hz"]
-    root["mesh_harmonic"][i, :] = f["mesh_harmonic"]
-    root["rms"][i] = f["rms"]
-    root["kurtosis"][i] = f["kurtosis"]
-    root["seconds"][i] = result["seconds"]
-    root["worker"][i] = result.get("worker", "")
-    root["error"][i] = ""
-    root["signal_sha256"][i] = signal_digest(signals)
-    # Last: a case counts as done only once everything above is in the store.
-    root["status"][i] = DONE
+#: The per-case arrays besides the signals; `status` goes last in every flush.
+PER_CASE = ("error", "worker", "seconds", "rms", "kurtosis", "sideband", "sideband_hz", "mesh_harmonic",
+            "signal_sha256", "chunk_stat", "status")
+#: Longest time a finished case's per-case values wait in memory before they are flushed, s.
+FLUSH_SECONDS = 2.0
+
+
+class StoreWriter:
+    """Writes results into the store: each case's signals when it arrives (its own chunks), the
+    per-case values (status, features, hashes, …: one chunk each for all cases) gathered in
+    memory and flushed together, at most every FLUSH_SECONDS and at the end, `status` last. So a
+    case counts as done only once everything of it is in the store, and a sweep pays about a
+    dozen small chunk writes per flush instead of per case; a crash loses at most the cases
+    not yet flushed (a resume runs them again)."""
+
+    def __init__(self, root, spec: Spec):
+        self.root, self.spec = root, spec
+        self.meta = {name: root[name][...] for name in PER_CASE}
+        self.dirty = False
+        self.last_flush = -math.inf
+        self.write_seconds = 0.0
+
+    def add(self, result: dict) -> None:
+        t0 = time.perf_counter()
+        i, m = result["index"], self.meta
+        m["worker"][i] = result.get("worker", "")
+        if result["error"]:
+            m["error"][i] = result["error"]
+            m["status"][i] = FAILED
+        else:
+            signals, f = result["signals"], result["features"]
+            for o in self.spec.outputs:
+                self.root[o][i, :] = signals[o]
+            for name in ("sideband", "sideband_hz", "mesh_harmonic", "rms", "kurtosis"):
+                m[name][i] = f[name]
+            m["seconds"][i] = result["seconds"]
+            m["error"][i] = ""
+            m["signal_sha256"][i] = signal_digest(signals)
+            m["chunk_stat"][i] = chunk_fingerprint(chunk_files(self.root, self.spec.outputs, i))
+            m["status"][i] = DONE
+        self.dirty = True
+        if time.perf_counter() - self.last_flush >= FLUSH_SECONDS:
+            self.flush()
+        self.write_seconds += time.perf_counter() - t0
+
+    def flush(self) -> None:
+        if not self.dirty:
+            return
+        for name in PER_CASE:  # status last
+            self.root[name][...] = self.meta[name]
+        self.dirty = False
+        self.last_flush = time.perf_counter()
 
 
 # ---------------------------------------------------------------------------------------------
@@ -301,6 +396,9 @@ class Summary:
     task_seconds: float
     workers: int
     startup_seconds: float = 0.0  # of `seconds`: until the workers held the FMU
+    write_seconds: float = 0.0  # of `seconds`: the client writing the store
+    post_seconds: float = 0.0  # summed over the cases: noise and features, in the workers
+    client_cpu_seconds: float = 0.0  # CPU time of this process while cases ran (local cluster: with the scheduler)
 
 
 def prepare(spec: Spec):
@@ -309,7 +407,7 @@ def prepare(spec: Spec):
     from fmpy import read_model_description
 
     from .fmu import extract_fmu, file_sha256
-    from .runner import Runner
+    from .runner import BlockRunner, runner_for
 
     if not spec.fmu.is_file():
         raise SpecError(spec.path, [("fmu", spec.line("fmu"),
@@ -319,8 +417,11 @@ def prepare(spec: Spec):
     try:
         unzipdir = extract_fmu(spec.fmu, tmp)
         md = read_model_description(unzipdir)
-        with Runner(unzipdir, md, instance_name="spec-check") as runner:
-            check_against_fmu(spec, md, runner.initialize_only)
+        with runner_for(unzipdir, md, instance_name="spec-check") as runner:
+            block_outputs = runner.block_outputs if isinstance(runner, BlockRunner) else None
+            check_against_fmu(spec, md, runner.initialize_only, block_outputs)
+            stepping = ({"runner": "blocks", "block_length": runner.block_length} if block_outputs is not None
+                        else {"runner": "per sample"})
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     defaults = fmu_defaults(md)
@@ -328,7 +429,7 @@ def prepare(spec: Spec):
     provenance = {
         "fmu_sha256": sha, "fmu_file": spec.fmu.name, "fmu_model_name": md.modelName, "fmu_guid": md.guid,
         "fmu_version": md.version or "", "fmu_generation_tool": md.generationTool or "",
-        "fmi_version": md.fmiVersion, "spec_file": spec.path.name, "spec_toml": spec.text,
+        "fmi_version": md.fmiVersion, **stepping, "spec_file": spec.path.name, "spec_toml": spec.text,
         "spec": {"duration": spec.duration, "transient": spec.transient, "sample_rate": spec.sample_rate,
                  "outputs": spec.outputs, "repetitions": spec.repetitions, "seed": spec.seed,
                  "levels": spec.levels, "speed_rpm": spec.speed_rpm, "torque": spec.torque,
@@ -343,13 +444,14 @@ def prepare(spec: Spec):
 
 
 def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | None = None,
-        overwrite: bool = False, progress: bool = True, log=print) -> Summary:
-    """Runs the sweep `spec` into the store `out` (resuming it if it holds this sweep)."""
+        overwrite: bool = False, progress: bool = True, verify: bool = False, log=print) -> Summary:
+    """Runs the sweep `spec` into the store `out` (resuming it if it holds this sweep; `verify`:
+    re-hash every stored case's samples instead of trusting unchanged chunk files)."""
     sha, case_list, provenance, z1 = prepare(spec)
     feature_output = "sensor.a_y" if "sensor.a_y" in spec.outputs else spec.outputs[0]
     out = Path(out)
     if out.exists() and not overwrite:
-        root, done = _open_for_resume(out, case_list, spec)
+        root, done = _open_for_resume(out, case_list, spec, verify=verify)
     else:
         if out.exists():
             shutil.rmtree(out)
@@ -360,8 +462,9 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
         log(f"resuming {out}: {skipped} of {len(case_list)} cases done (content hashes match), {len(todo)} to run")
     t0 = time.perf_counter()
     failed: list[tuple[int, str]] = []
-    sim = task = 0.0
+    sim = task = post = 0.0
     n_workers = 0
+    writer = StoreWriter(root, spec)
     startup = 0.0
     if todo:
         from distributed import Client, LocalCluster, as_completed
@@ -386,6 +489,7 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
                           shaft_hz=c.speed_rpm / 60) for c in todo]
             futures = [client.submit(run_task, t, key=f"pittedgear-case-{t.hash}", pure=False) for t in tasks]
             by_key = {f.key: t for f, t in zip(futures, tasks)}
+            cpu0 = time.process_time()
             bar = tqdm(total=len(tasks), unit="case", disable=not progress, file=sys.stderr,
                        desc=f"sweep ({n_workers} workers)", smoothing=0.1)
             for fut in as_completed(futures):
@@ -394,17 +498,20 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
                 except Exception as e:  # the case killed its worker every time it was tried
                     t = by_key[fut.key]
                     result = {"index": t.index, "hash": t.hash, "error": f"{type(e).__name__}: {e}"}
-                _write(root, spec, result)
+                writer.add(result)
                 if result["error"]:
                     failed.append((result["index"], result["error"]))
                     bar.write(f"case {result['index']} failed: {result['error']}")
                 else:
                     sim += result["seconds"]
                     task += result["task_seconds"]
+                    post += result["post_seconds"]
                 fut.release()
                 bar.update(1)
             bar.close()
+            cpu1 = time.process_time()
         finally:
+            writer.flush()
             if scheduler:
                 try:  # an existing cluster outlives the sweep: its workers let go of the FMU
                     client.unregister_worker_plugin(PLUGIN)
@@ -424,4 +531,5 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
         zarr.consolidate_metadata(str(out))
     return Summary(cases=len(case_list), skipped=skipped, done=len(todo) - len(failed), failed=failed,
                    seconds=time.perf_counter() - t0, simulation_seconds=sim, task_seconds=task, workers=n_workers,
-                   startup_seconds=startup)
+                   startup_seconds=startup, write_seconds=writer.write_seconds, post_seconds=post,
+                   client_cpu_seconds=cpu1 - cpu0 if todo else 0.0)
