@@ -136,13 +136,18 @@ fn a_corrupt_clock_in_a_snapshot_is_refused_before_any_work() {
     }
     let good = d.state();
     type Corruption = fn(&mut DynamicsState);
-    let corrupt: [(&str, Corruption); 13] = [
+    let corrupt: [(&str, Corruption); 14] = [
         ("time NaN", |s| s.time = f64::NAN),
         ("residual NaN", |s| s.time_residual = f64::INFINITY),
         // A residual is below half an ulp of the time; a huge one puts the target anywhere.
         ("residual huge", |s| s.time_residual = 1.18e195),
         ("residual over an ulp", |s| {
             s.time_residual = 4.0 * f64::EPSILON * s.time
+        }),
+        // The step no longer moves a time this large: the grid would stand still.
+        ("time beyond the step's resolution", |s| {
+            s.time = -4.16e160;
+            s.grid_anchor_time = s.time - s.grid_steps * s.grid_step;
         }),
         ("anchor NaN", |s| s.grid_anchor_time = f64::NAN),
         ("grid step zero", |s| s.grid_step = 0.0),

@@ -444,9 +444,13 @@ impl<S: MeshStiffness> GearDynamics<S> {
         // the time; a forged one of any size would move the target arbitrarily far from
         // `time + h` (the whole steps up to it are not in the work budget).
         let residual_ok = st.time_residual.abs() <= f64::EPSILON * st.time.abs();
+        // A grid step below a few ulp of the time (|t| beyond ~1e11 s at the default step)
+        // no longer moves the grid: such a time is a forged one.
+        let resolvable = grid_step > grid_snap(st.time);
         let clock_ok = target.is_finite()
             && residual.is_finite()
             && residual_ok
+            && resolvable
             && grid_time.is_finite()
             && grid_step == max_step
             && st.grid.steps < MAX_EXACT_STEP_COUNT

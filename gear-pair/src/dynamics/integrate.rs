@@ -174,10 +174,17 @@ impl<S: MeshStiffness> Model<S> {
         let pending = &mut *state.pending;
         let mut pending_steps = pending.steps;
         let snap = grid_snap(target);
+        // The whole grid steps up to the target are `grid_steps` at most (one more for the
+        // snap); more means grid points that no longer advance in time (a time so large that
+        // the step is below its ulp), which would otherwise loop without end.
+        let last_step = grid.steps.saturating_add(grid_steps).saturating_add(1);
         loop {
             let t_next = grid.time_of(grid.steps + 1);
             if t_next - target > snap {
                 break;
+            }
+            if grid.steps >= last_step {
+                return Err(StepFailure::OverBudget);
             }
             // Most grid steps are one Taylor step: its series goes to the pending slot (where
             // a partial step may have put it already) and is summed there, in place.
