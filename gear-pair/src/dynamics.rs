@@ -439,14 +439,15 @@ impl<S: MeshStiffness> GearDynamics<S> {
         // work budget, one of another step length would take that many more steps, and a
         // count at the integer limit would overflow on the next grid step.
         let behind = st.time - grid_time;
-        let rounding = 2.0 * grid_snap(st.time);
+        let snap = grid_snap(st.time);
+        let rounding = 2.0 * snap;
         // The residual is what the last rounding of the time lost, at most half an ulp of
         // the time; a forged one of any size would move the target arbitrarily far from
         // `time + h` (the whole steps up to it are not in the work budget).
         let residual_ok = st.time_residual.abs() <= f64::EPSILON * st.time.abs();
         // A grid step below a few ulp of the time (|t| beyond ~1e11 s at the default step)
         // no longer moves the grid: such a time is a forged one.
-        let resolvable = grid_step > grid_snap(st.time);
+        let resolvable = grid_step > snap;
         let clock_ok = target.is_finite()
             && residual.is_finite()
             && residual_ok
