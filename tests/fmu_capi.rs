@@ -144,6 +144,53 @@ fn masses_follow_the_geometry_until_set() {
     assert_eq!(model(&s).gear_dynamics().unwrap().params().gear_mass, 5.0);
 }
 
+/// A geometry initialization will refuse still has derived masses a host can read and a state
+/// it can save: a bore beyond the pitch circle (8 teeth of 3.5 mm under the default 15 mm bore)
+/// is an empty annulus, and a module of 1e200 m overflows every derived mass.
+#[test]
+fn derived_masses_of_a_refused_geometry_stay_in_range_and_restore() {
+    let masses = ["pinion.mass", "pinion.inertia", "gear.mass", "gear.inertia"];
+    for (name, x) in [("pinion.teeth", None), ("module", Some(1e200))] {
+        let s = slave();
+        let status = match x {
+            None => s.set_integer(vr(name), 8),
+            Some(x) => s.set_real(vr(name), x),
+        };
+        assert_eq!(status, OK);
+        assert_eq!(s.setup(0.0, None), OK);
+        assert_eq!(unsafe { (s.api.enter_initialization_mode)(s.c) }, OK);
+        for m in masses {
+            let value = s.real(vr(m));
+            assert!(
+                value.is_finite() && value >= 0.0,
+                "{name}: {m} = {value}, outside its range [0, inf)"
+            );
+        }
+        if x.is_none() {
+            assert_eq!(s.real(vr("pinion.mass")), 0.0, "the annulus is empty");
+            assert!(
+                s.real(vr("gear.mass")) > 0.0,
+                "the gear's bore is inside its pitch circle"
+            );
+        }
+        let blob = s.serialize();
+        assert_eq!(s.restore(&blob), OK, "{name}: {:?}", s.sink.take());
+        assert_eq!(
+            s.serialize(),
+            blob,
+            "{name}: restoring is not a fixed point"
+        );
+        assert_eq!(unsafe { (s.api.exit_initialization_mode)(s.c) }, ERROR);
+        if x.is_none() {
+            assert!(
+                s.log_contains("pinion.bore_radius = 0.015 is out of range"),
+                "the refusal names the bore: {:?}",
+                s.sink.take()
+            );
+        }
+    }
+}
+
 fn run(s: &Slave, t0: f64, n: usize) -> Vec<u64> {
     let h = 1.0 / 51200.0;
     let outs = [

@@ -327,9 +327,9 @@ impl<M: Model> Instance<M> {
             if let Access::Real { get, .. } = v.access {
                 *o = get(&self.model);
                 if !o.is_finite() {
-                    // A parameter derived from others (a mass from a module set to 1e289)
-                    // overflows before initialization refuses its inputs: the host must not
-                    // take it for a value. Sent whatever the debug-logging setting.
+                    // A value the model derives from parameters may overflow before
+                    // initialization refuses them: the host must not take it for a value.
+                    // Sent whatever the debug-logging setting.
                     status = Status::Warning;
                     send_log(
                         &self.callbacks,

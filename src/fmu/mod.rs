@@ -333,18 +333,24 @@ pub fn real_outputs() -> impl Iterator<Item = u32> {
 
 impl GearFmu {
     /// Current value of a mass-like parameter: the user's, or derived from the geometry.
+    ///
+    /// A derived value beyond the f64 range (a module of 1e200 m) reads as `f64::MAX`: the
+    /// value of a settable variable goes into a saved FMU state and back through its setter,
+    /// which refuses infinities, so an infinity would make the instance's own state
+    /// unrestorable. Initialization refuses such a geometry anyway.
     fn mass(&self, p: MassParam) -> f64 {
         let i = p as usize;
         if self.mass_set[i] {
             return self.mass_value[i];
         }
         let d = derived_dynamics(&self.geometry, self.density);
-        match p {
+        let derived = match p {
             MassParam::PinionMass => d.pinion_mass,
             MassParam::PinionInertia => d.pinion_inertia,
             MassParam::GearMass => d.gear_mass,
             MassParam::GearInertia => d.gear_inertia,
-        }
+        };
+        derived.min(f64::MAX)
     }
 
     fn set_mass(&mut self, p: MassParam, value: f64) {

@@ -71,6 +71,10 @@ impl From<&GearPair> for MeshGeometry {
 }
 
 /// Mass (kg) and polar moment of inertia (kg·m²) of a solid steel-like annulus.
+///
+/// An inner radius at or beyond the outer one leaves no material: zero mass and inertia, not
+/// the negative values the formula would give (a gear's geometry check refuses such a bore,
+/// but a host reads the derived masses before that check runs).
 pub fn annulus_mass_inertia(
     outer_radius: f64,
     inner_radius: f64,
@@ -78,7 +82,12 @@ pub fn annulus_mass_inertia(
     density: f64,
 ) -> (f64, f64) {
     let (ro2, ri2) = (outer_radius * outer_radius, inner_radius * inner_radius);
-    let mass = density * std::f64::consts::PI * (ro2 - ri2) * face_width;
+    let area_over_pi = ro2 - ri2;
+    // NaN: two radii whose squares both overflow.
+    if area_over_pi.is_nan() || area_over_pi <= 0.0 || face_width == 0.0 || density == 0.0 {
+        return (0.0, 0.0);
+    }
+    let mass = density * std::f64::consts::PI * area_over_pi * face_width;
     (mass, 0.5 * mass * (ro2 + ri2))
 }
 
