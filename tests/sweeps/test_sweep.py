@@ -24,6 +24,7 @@ import zarr
 from pittedgear import PITTING_LEVELS
 from pittedgear.runner import Record
 from pittedgear.spectra import add_noise, features
+from pittedgear.sweep import ChunkEncoder, signal_codec, write_file
 
 CUSTOM = "1.9, 10, 0.3, 0.2, 0.4; 2.3, 4, 0.2, 0.2, 0.3"
 SMALL = """\
@@ -279,15 +280,16 @@ def test_scheduler_gives_the_same_store(local_store, cluster, direct, tmp_path):
     assert len(held) == 2 and not any(held.values()), held
 
 
-def test_a_killed_worker_costs_only_its_case(cluster, direct, fmu_file, tmp_path):
+def test_a_killed_worker_costs_only_its_batch(cluster, direct, fmu_file, tmp_path):
+    """Two cases per task: the batch the killed worker was running reruns on the other."""
     spec = write_spec(tmp_path / "long.toml", LONG, fmu_file)
     store = tmp_path / "killed.zarr"
     before = cluster.worker_processes()
     assert len(before) == 2, before
     proc = subprocess.Popen([sys.executable, "-m", "pittedgear", "sweep", spec, "--out", store, "--scheduler",
-                             cluster.address, "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
-    # Once a first case is in the store, both workers are busy with the next ones: kill one.
+                             cluster.address, "--no-progress", "--cases-per-task", "2"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    # Once a first batch is in the store, both workers are busy with the next ones: kill one.
     deadline = time.monotonic() + 300
     while True:
         assert proc.poll() is None, proc.communicate()
@@ -313,16 +315,18 @@ def test_a_killed_worker_costs_only_its_case(cluster, direct, fmu_file, tmp_path
     assert len(cluster.worker_processes()) == 2
 
 
-@pytest.mark.parametrize("archive", ["fmi2", "fmi3"])
-def test_a_failing_case_is_recorded_and_the_sweep_goes_on(archive, fmu_file, fmu3_file, tmp_path):
+@pytest.mark.parametrize("archive, per_task", [("fmi2", 1), ("fmi3", 1), ("fmi3", 3)])
+def test_a_failing_case_is_recorded_and_the_sweep_goes_on(archive, per_task, fmu_file, fmu3_file, tmp_path):
     """A case the FMU fails at run time, through the command and the workers as any case: a
     torque of 1e9 N.m passes the spec check (the FMU initializes with it) but runs the pinion
-    away, and the first doStep refuses to exceed its work budget."""
+    away, and the first doStep refuses to exceed its work budget. In a batch of three, its
+    neighbours run as they would alone."""
     fmu = fmu3_file if archive == "fmi3" else fmu_file
     spec_path = tmp_path / "fails.toml"
     spec_path.write_text(f'fmu = "{fmu}"\nduration = 0.05\n[factors]\nlevel = ["slight"]\n'
                          'torque = [20.0, 1e9, 25.0]\n')
-    r = sweep(spec_path, "--out", tmp_path / "f.zarr", "--workers", 1, "--no-progress", check=False)
+    r = sweep(spec_path, "--out", tmp_path / "f.zarr", "--workers", 1, "--no-progress", "--cases-per-task",
+              per_task, check=False)
     assert r.returncode == 1, (r.stdout, r.stderr)
     assert "3 cases, 0 already done, 2 run, 1 failed" in r.stdout, r.stdout
     assert "case 1: CaseError:" in r.stderr and "needs more integrator steps than its budget" in r.stderr, r.stderr
@@ -408,3 +412,21 @@ def test_the_command_refuses_a_bad_spec_before_any_run(fmu_file, tmp_path):
     assert r.returncode == 2, (r.stdout, r.stderr)
     assert "bad.toml:4: `factors.level`: unknown level 'rusty'" in r.stderr, r.stderr
     assert not (tmp_path / "never.zarr").exists()
+
+
+@pytest.mark.parametrize("samples, chunk", [(2500, 1000), (3000, 3000)])
+def test_the_workers_chunk_bytes_are_zarrs(samples, chunk, tmp_path):
+    """The workers encode the signals into chunk files themselves: byte for byte what zarr
+    writes for the same samples, an edge chunk padded as zarr pads it, and read back by zarr."""
+    root = zarr.open_group(str(tmp_path / "z.zarr"), mode="w", zarr_format=3)
+    a = root.create_array("s", shape=(2, samples), dtype=np.float64, chunks=(1, chunk), fill_value=math.nan,
+                          compressors=signal_codec())
+    x = np.cumsum(np.random.default_rng(7).standard_normal(samples))
+    a[0, :] = x
+    encode = a.metadata.chunk_key_encoding.encode_chunk_key
+    ours = ChunkEncoder.of(a).encode(x)
+    assert len(ours) == -(-samples // chunk)
+    for j, data in enumerate(ours):
+        assert data == (tmp_path / "z.zarr" / "s" / encode((0, j))).read_bytes(), j
+        write_file(tmp_path / "z.zarr" / "s" / encode((1, j)), data)
+    assert np.array_equal(a[1, :], x)

@@ -19,6 +19,9 @@ def main(argv=None) -> int:
     s.add_argument("--scheduler", help="address of a running dask.distributed scheduler, e.g. tcp://HOST:8786 "
                                        "(default: a local cluster of processes)")
     s.add_argument("--workers", type=int, help="processes of the local cluster (default: one per core)")
+    s.add_argument("--cases-per-task", type=int,
+                   help="cases one Dask task runs (default: a few, so that short cases do not cost more in "
+                        "Dask than in the FMU; a killed worker costs the batch it was running)")
     s.add_argument("--overwrite", action="store_true", help="replace a store that holds another sweep")
     s.add_argument("--verify", action="store_true",
                    help="on resume, re-hash every stored case's samples (default: only those whose chunk files "
@@ -39,8 +42,10 @@ def main(argv=None) -> int:
             return 0
         if args.workers is not None and args.workers < 1:
             p.error("--workers must be at least 1")
+        if args.cases_per_task is not None and args.cases_per_task < 1:
+            p.error("--cases-per-task must be at least 1")
         summary = run(spec, args.out, scheduler=args.scheduler, workers=args.workers, overwrite=args.overwrite,
-                      progress=not args.no_progress, verify=args.verify)
+                      progress=not args.no_progress, verify=args.verify, cases_per_task=args.cases_per_task)
     except SpecError as e:
         print(f"pittedgear: bad spec, nothing was run:\n{e}", file=sys.stderr)
         return 2

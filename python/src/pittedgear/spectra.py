@@ -68,7 +68,10 @@ def line_amplitudes(x: np.ndarray, fs: float, hz: np.ndarray) -> np.ndarray:
     frequencies `hz`: the FFT bin where f falls on one (a record of whole revolutions puts every
     n·f_m + k·f1 on a bin), the DFT at f itself where it does not."""
     x = np.asarray(x, dtype=float)
-    x = x - x.mean()
+    return _centred_line_amplitudes(x - x.mean(), fs, hz)
+
+
+def _centred_line_amplitudes(x: np.ndarray, fs: float, hz) -> np.ndarray:
     n = len(x)
     hz = np.asarray(hz, dtype=float)
     spectrum = np.fft.rfft(x)
@@ -76,31 +79,42 @@ def line_amplitudes(x: np.ndarray, fs: float, hz: np.ndarray) -> np.ndarray:
     on_bin = np.abs(bins - np.round(bins)) < 1e-9
     out = np.empty(len(hz))
     out[on_bin] = 2.0 * np.abs(spectrum[np.round(bins[on_bin]).astype(int)]) / n
-    j = np.arange(n)
-    for i in np.flatnonzero(~on_bin):
-        out[i] = 2.0 * np.abs(np.dot(x, np.exp(-2j * np.pi * hz[i] * j / fs))) / n
+    off_bin = np.flatnonzero(~on_bin)
+    if len(off_bin):
+        j = np.arange(n)
+        for i in off_bin:
+            out[i] = 2.0 * np.abs(np.dot(x, np.exp(-2j * np.pi * hz[i] * j / fs))) / n
     return out
 
 
 def kurtosis(x: np.ndarray) -> float:
     """Pearson's kurtosis E[(x-μ)^4]/σ^4 (3 for a Gaussian signal)."""
-    d = np.asarray(x, dtype=float) - np.mean(x)
-    m2 = np.mean(d * d)
-    return float(np.mean(d**4) / (m2 * m2)) if m2 > 0 else float("nan")
+    x = np.asarray(x, dtype=float)
+    return _centred_kurtosis(np.square(x - x.mean()))
+
+
+def _centred_kurtosis(d2: np.ndarray) -> float:
+    # (d²)² rather than d**4: numpy's power is twice the cost of a product.
+    m2 = np.mean(d2)
+    return float(np.mean(d2 * d2) / (m2 * m2)) if m2 > 0 else float("nan")
 
 
 def features(x: np.ndarray, fs: float, mesh_hz: float, shaft_hz: float) -> dict:
-    """Per-record features: the sideband table's lines, the mesh harmonics, RMS and kurtosis."""
+    """Per-record features: the sideband table's lines, the mesh harmonics, RMS and kurtosis
+    (the record centred once for all of them: a sweep computes them for every case)."""
     lines = sideband_lines(mesh_hz, shaft_hz)
     side_hz = np.array([r["hz"] for r in lines])
     mesh = np.arange(1, MESH_LINES + 1) * mesh_hz
-    amps = line_amplitudes(x, fs, np.concatenate([side_hz, mesh]))
+    x = np.asarray(x, dtype=float)
+    d = x - x.mean()
+    d2 = np.square(d)
+    amps = _centred_line_amplitudes(d, fs, np.concatenate([side_hz, mesh]))
     return {
         "sideband": amps[: len(lines)],
         "sideband_hz": side_hz,
         "mesh_harmonic": amps[len(lines) :],
-        "rms": float(np.sqrt(np.mean(np.square(np.asarray(x, dtype=float) - np.mean(x))))),
-        "kurtosis": kurtosis(x),
+        "rms": float(np.sqrt(np.mean(d2))),
+        "kurtosis": _centred_kurtosis(d2),
     }
 
 

@@ -3,9 +3,11 @@
 Each worker process unpacks the FMU once (a worker plugin, so a worker that joins or is
 restarted after a crash gets it too) and runs every case it is given on one reused instance,
 reset between cases: an FMI 3.0 archive through the block runner (a block of samples per
-doStep), an FMI 2.0 archive one doStep per sample, with the same samples bit for bit; no FMU instance crosses a process boundary, only start values go out and
-sample arrays come back. The client alone writes the store, one case at a time, as results
-arrive.
+doStep), an FMI 2.0 archive one doStep per sample, with the same samples bit for bit; no FMU
+instance crosses a process boundary, only start values go out and the signals come back
+encoded as the store's chunks.
+A Dask task is a batch of a few cases (`default_cases_per_task`): one task per short case would cost
+as much CPU in Dask as in the FMU. The client alone writes the store as results arrive.
 
 Store layout (xarray.open_zarr opens it): one array per recorded output, (case, time), chunked
 one case per chunk; per-case coordinates: the labels (level, layout, pit sizes, custom pits,
@@ -108,11 +110,14 @@ class Task:
     feature_output: str
     mesh_hz: float
     shaft_hz: float
+    encoder: "ChunkEncoder"
 
 
 def record_case(task: Task, runner) -> dict:
     """Runs one case on `runner`: the recorded outputs (with noise at the case's SNR, seeded by
-    the case), its features and timings. A failure is returned as its message, not raised."""
+    the case) as the store's chunks, their digest, the features and timings. A failure is
+    returned as its message, not raised. Encoding and hashing here, in the worker, leave the
+    client (on the same cores in a local cluster) only the file writes."""
     from .runner import Record
 
     t0 = time.perf_counter()
@@ -124,25 +129,41 @@ def record_case(task: Task, runner) -> dict:
         signals = {name: add_noise(x, task.snr_db, task.noise_seed + k)
                    for k, (name, x) in enumerate(signals.items())}
         feats = features(signals[task.feature_output], task.sample_rate, task.mesh_hz, task.shaft_hz)
+        chunks = {name: task.encoder.encode(x) for name, x in signals.items()}
+        digest = signal_digest(signals)
         error = ""
     except Exception as e:  # recorded with the case; the sweep goes on
-        signals, feats, seconds, error = None, None, math.nan, f"{type(e).__name__}: {e}"
+        chunks, digest, feats, seconds, error = None, "", None, math.nan, f"{type(e).__name__}: {e}"
     t2 = time.perf_counter()
-    return {"index": task.index, "hash": task.hash, "signals": signals, "features": feats,
+    return {"index": task.index, "hash": task.hash, "chunks": chunks, "signal_sha256": digest, "features": feats,
             "seconds": seconds, "task_seconds": t2 - t0, "post_seconds": t2 - t1 if not error else 0.0,
             "error": error}
 
 
-def run_task(task: Task) -> dict:
-    """The Dask task: one case on this worker's runner."""
-    plugin = _plugin()
-    if plugin.fmu_sha256 != task.fmu_sha256:
-        raise RuntimeError("this worker holds another FMU than the sweep's")
-    out = record_case(task, plugin.runner)
+def run_tasks(tasks: list[Task]) -> list[dict]:
+    """The Dask task: a batch of cases, one after the other, on this worker's runner."""
     from distributed import get_worker
 
-    out["worker"] = get_worker().address
+    plugin = _plugin()
+    address = get_worker().address
+    out = []
+    for task in tasks:
+        if plugin.fmu_sha256 != task.fmu_sha256:
+            raise RuntimeError("this worker holds another FMU than the sweep's")
+        out.append({**record_case(task, plugin.runner), "worker": address})
     return out
+
+
+#: Most cases one Dask task runs. A task costs the scheduler, the worker and the client a few ms
+#: of CPU each, as much as a short case (a second at 51.2 kHz on the FMI 3.0 block path takes
+#: about 35 ms); a killed worker costs the batch it was running, which reruns.
+MAX_CASES_PER_TASK = 8
+
+
+def default_cases_per_task(cases: int, workers: int) -> int:
+    """Batch size for `cases` on `workers`: at least 8 tasks per worker, so that the last
+    batches still share out evenly, and at most MAX_CASES_PER_TASK cases in one."""
+    return max(1, min(MAX_CASES_PER_TASK, cases // (8 * max(1, workers))))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -198,6 +219,59 @@ def signal_codec():
     from zarr.codecs import BloscCodec
 
     return BloscCodec(cname="lz4", clevel=5, shuffle="shuffle", typesize=8)
+
+
+@dataclass(frozen=True)
+class ChunkEncoder:
+    """Encodes one case's samples of a signal array (case x time, one case per chunk row) into
+    the bytes of its chunk files, as zarr would: little-endian float64, the last chunk padded
+    with the fill value to the full chunk length, then blosc. Made from the array's own
+    metadata (`of`), which must hold exactly that codec chain; the sweep tests hold its bytes
+    against zarr's."""
+
+    samples: int
+    chunk_length: int
+    fill_value: float
+    cname: str
+    clevel: int
+    shuffle: int
+    typesize: int
+    blocksize: int
+
+    @classmethod
+    def of(cls, array) -> "ChunkEncoder":
+        import numcodecs
+        from zarr.codecs import BloscCodec, BytesCodec
+
+        codecs = array.metadata.codecs
+        ok = (len(codecs) == 2 and isinstance(codecs[0], BytesCodec) and codecs[0].endian.value == "little"
+              and isinstance(codecs[1], BloscCodec) and array.dtype == np.dtype("float64")
+              and array.chunks[0] == 1)
+        if not ok:
+            raise StoreMismatch(f"signal array {array.path}: codecs {codecs}, chunks {array.chunks}: not the "
+                                "little-endian float64 + blosc layout of one case per chunk row this package writes")
+        b = codecs[1]
+        shuffle = {"noshuffle": numcodecs.Blosc.NOSHUFFLE, "shuffle": numcodecs.Blosc.SHUFFLE,
+                   "bitshuffle": numcodecs.Blosc.BITSHUFFLE}[b.shuffle.value]
+        return cls(samples=array.shape[1], chunk_length=array.chunks[1], fill_value=float(array.fill_value),
+                   cname=b.cname.value, clevel=b.clevel, shuffle=shuffle, typesize=b.typesize,
+                   blocksize=b.blocksize)
+
+    def encode(self, x: np.ndarray) -> list[bytes]:
+        import numcodecs
+
+        x = np.ascontiguousarray(x, dtype="<f8")
+        if x.shape != (self.samples,):
+            raise ValueError(f"{x.shape[0]} samples for an array of {self.samples}")
+        codec = numcodecs.Blosc(cname=self.cname, clevel=self.clevel, shuffle=self.shuffle,
+                                blocksize=self.blocksize, typesize=self.typesize)
+        out = []
+        for start in range(0, self.samples, self.chunk_length):
+            chunk = x[start:start + self.chunk_length]
+            if len(chunk) < self.chunk_length:
+                chunk = np.concatenate([chunk, np.full(self.chunk_length - len(chunk), self.fill_value, "<f8")])
+            out.append(bytes(codec.encode(chunk)))
+        return out
 
 
 def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feature_output: str):
@@ -263,12 +337,13 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
     return root
 
 
-def chunk_files(root, outputs, i: int) -> list[Path]:
-    """The files of the local store that hold case `i`'s samples of `outputs`."""
+def chunk_files(root, signals: list, i: int) -> list[Path]:
+    """The files of the local store `root` that hold case `i`'s samples in the arrays `signals`
+    (opened once by the caller: opening an array reads its metadata from the store, which costs
+    more than the stat of its chunk files)."""
     base = Path(root.store.root)
     files = []
-    for o in outputs:
-        a = root[o]
+    for a in signals:
         encode = a.metadata.chunk_key_encoding.encode_chunk_key
         files += [base / a.path / encode((i, j)) for j in range(-(-a.shape[1] // a.chunks[1]))]
     return files
@@ -312,13 +387,14 @@ def _open_for_resume(out: Path, case_list: list[Case], spec: Spec, *, verify: bo
     stats = root["chunk_stat"][...]
     done = np.zeros(len(case_list), dtype=bool)
     renewed = False
+    arrays = {o: root[o] for o in spec.outputs}
     for i in np.flatnonzero(status == DONE):
-        files = chunk_files(root, spec.outputs, i)
+        files = chunk_files(root, list(arrays.values()), i)
         now = chunk_fingerprint(files)
         if now and now == stats[i] and not verify:
             done[i] = True
             continue
-        signals = {o: root[o][i, :] for o in spec.outputs}
+        signals = {o: a[i, :] for o, a in arrays.items()}
         done[i] = signal_digest(signals) == digests[i]
         if done[i] and now != stats[i]:
             stats[i] = now
@@ -326,6 +402,15 @@ def _open_for_resume(out: Path, case_list: list[Case], spec: Spec, *, verify: bo
     if renewed:
         root["chunk_stat"][...] = stats
     return root, done
+
+
+def write_file(path: Path, data: bytes) -> None:
+    """Writes one chunk file in full, as zarr's local store does: through a temporary file
+    renamed over the old one, so that a reader never sees half a chunk."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.partial")
+    tmp.write_bytes(data)
+    os.replace(tmp, path)
 
 
 #: The per-case arrays besides the signals; `status` goes last in every flush.
@@ -336,16 +421,24 @@ FLUSH_SECONDS = 2.0
 
 
 class StoreWriter:
-    """Writes results into the store: each case's signals when it arrives (its own chunks), the
-    per-case values (status, features, hashes, …: one chunk each for all cases) gathered in
-    memory and flushed together, at most every FLUSH_SECONDS and at the end, `status` last. So a
+    """Writes results into the store: each case's chunk files (encoded by the worker) when it
+    arrives, the per-case values (status, features, hashes, …: one chunk each for all cases)
+    gathered in memory and flushed together, at most every FLUSH_SECONDS and at the end, `status` last. So a
     case counts as done only once everything of it is in the store, and a sweep pays about a
     dozen small chunk writes per flush instead of per case; a crash loses at most the cases
     not yet flushed (a resume runs them again)."""
 
     def __init__(self, root, spec: Spec):
         self.root, self.spec = root, spec
-        self.meta = {name: root[name][...] for name in PER_CASE}
+        # Opened once: each opening reads the array's metadata from the store.
+        self.signal_arrays = {o: root[o] for o in spec.outputs}
+        encoders = {repr(e): e for e in map(ChunkEncoder.of, self.signal_arrays.values())}  # NaN != NaN
+        if len(encoders) != 1:
+            raise StoreMismatch(f"the signal arrays are encoded differently: {list(encoders)}")
+        #: How the workers encode the samples of every signal array (all alike).
+        self.encoder = next(iter(encoders.values()))
+        self.meta_arrays = {name: root[name] for name in PER_CASE}
+        self.meta = {name: a[...] for name, a in self.meta_arrays.items()}
         self.dirty = False
         self.last_flush = -math.inf
         self.write_seconds = 0.0
@@ -358,15 +451,16 @@ class StoreWriter:
             m["error"][i] = result["error"]
             m["status"][i] = FAILED
         else:
-            signals, f = result["signals"], result["features"]
-            for o in self.spec.outputs:
-                self.root[o][i, :] = signals[o]
+            f = result["features"]
+            files = chunk_files(self.root, list(self.signal_arrays.values()), i)
+            for path, data in zip(files, (c for o in self.signal_arrays for c in result["chunks"][o]), strict=True):
+                write_file(path, data)
             for name in ("sideband", "sideband_hz", "mesh_harmonic", "rms", "kurtosis"):
                 m[name][i] = f[name]
             m["seconds"][i] = result["seconds"]
             m["error"][i] = ""
-            m["signal_sha256"][i] = signal_digest(signals)
-            m["chunk_stat"][i] = chunk_fingerprint(chunk_files(self.root, self.spec.outputs, i))
+            m["signal_sha256"][i] = result["signal_sha256"]
+            m["chunk_stat"][i] = chunk_fingerprint(files)
             m["status"][i] = DONE
         self.dirty = True
         if time.perf_counter() - self.last_flush >= FLUSH_SECONDS:
@@ -377,7 +471,7 @@ class StoreWriter:
         if not self.dirty:
             return
         for name in PER_CASE:  # status last
-            self.root[name][...] = self.meta[name]
+            self.meta_arrays[name][...] = self.meta[name]
         self.dirty = False
         self.last_flush = time.perf_counter()
 
@@ -444,9 +538,11 @@ def prepare(spec: Spec):
 
 
 def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | None = None,
-        overwrite: bool = False, progress: bool = True, verify: bool = False, log=print) -> Summary:
+        overwrite: bool = False, progress: bool = True, verify: bool = False, cases_per_task: int | None = None,
+        log=print) -> Summary:
     """Runs the sweep `spec` into the store `out` (resuming it if it holds this sweep; `verify`:
-    re-hash every stored case's samples instead of trusting unchanged chunk files)."""
+    re-hash every stored case's samples instead of trusting unchanged chunk files;
+    `cases_per_task`: the batch size of a Dask task, default `default_cases_per_task(cases, workers)`)."""
     sha, case_list, provenance, z1 = prepare(spec)
     feature_output = "sensor.a_y" if "sensor.a_y" in spec.outputs else spec.outputs[0]
     out = Path(out)
@@ -465,6 +561,7 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
     sim = task = post = 0.0
     n_workers = 0
     writer = StoreWriter(root, spec)
+    encoder = writer.encoder
     startup = 0.0
     if todo:
         from distributed import Client, LocalCluster, as_completed
@@ -486,28 +583,41 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
                           sample_rate=spec.sample_rate, transient=spec.transient, duration=spec.duration,
                           outputs=tuple(spec.outputs), snr_db=c.snr_db, noise_seed=c.noise_seed,
                           feature_output=feature_output, mesh_hz=z1 * c.speed_rpm / 60,
-                          shaft_hz=c.speed_rpm / 60) for c in todo]
-            futures = [client.submit(run_task, t, key=f"pittedgear-case-{t.hash}", pure=False) for t in tasks]
-            by_key = {f.key: t for f, t in zip(futures, tasks)}
+                          shaft_hz=c.speed_rpm / 60, encoder=encoder) for c in todo]
+            per_task = cases_per_task or default_cases_per_task(len(tasks), n_workers)
+            by_key = {}
+
+            def submit(batch):
+                key = f"pittedgear-cases-{batch[0].hash}-{len(batch)}"
+                by_key[key] = batch
+                return client.submit(run_tasks, batch, key=key, pure=False)
+
+            futures = as_completed([submit(tasks[i:i + per_task]) for i in range(0, len(tasks), per_task)])
             cpu0 = time.process_time()
             bar = tqdm(total=len(tasks), unit="case", disable=not progress, file=sys.stderr,
                        desc=f"sweep ({n_workers} workers)", smoothing=0.1)
-            for fut in as_completed(futures):
+            for fut in futures:
+                batch = by_key.pop(fut.key)
                 try:
-                    result = fut.result()
-                except Exception as e:  # the case killed its worker every time it was tried
-                    t = by_key[fut.key]
-                    result = {"index": t.index, "hash": t.hash, "error": f"{type(e).__name__}: {e}"}
-                writer.add(result)
-                if result["error"]:
-                    failed.append((result["index"], result["error"]))
-                    bar.write(f"case {result['index']} failed: {result['error']}")
-                else:
-                    sim += result["seconds"]
-                    task += result["task_seconds"]
-                    post += result["post_seconds"]
+                    results = fut.result()
+                except Exception as e:  # the batch killed its worker every time it was tried
+                    fut.release()
+                    if len(batch) > 1:  # one case at a time, so that only the culprit fails
+                        for t in batch:
+                            futures.add(submit([t]))
+                        continue
+                    results = [{"index": batch[0].index, "hash": batch[0].hash, "error": f"{type(e).__name__}: {e}"}]
+                for result in results:
+                    writer.add(result)
+                    if result["error"]:
+                        failed.append((result["index"], result["error"]))
+                        bar.write(f"case {result['index']} failed: {result['error']}")
+                    else:
+                        sim += result["seconds"]
+                        task += result["task_seconds"]
+                        post += result["post_seconds"]
                 fut.release()
-                bar.update(1)
+                bar.update(len(results))
             bar.close()
             cpu1 = time.process_time()
         finally:
