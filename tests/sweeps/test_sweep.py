@@ -388,6 +388,10 @@ BAD_SPECS = [
      "factors.custom.pits", 11, "layout 'deep' does not fit the tooth"),
     ("misfit preset range", "duration = 0.1\n[factors]\nlevel = [\"severe\"]\n[factors.pits]\n"
      "b = [0.2, 3.0]\n", "factors.pits.b", 6, "do not fit the tooth"),
+    # Neither the all-smallest nor the all-largest pit leaves the active flank; the low centre
+    # with the tall pit does.
+    ("misfit mixed corner", "duration = 0.1\n[factors]\nlevel = [\"slight\"]\n[factors.pits]\n"
+     "u = [0.3, 1.0, 2.0]\nb = [0.1, 0.5]\n", "factors.pits.b", 7, "b = 0.5 mm, u = 0.3 mm do not fit the tooth"),
     ("unknown output", "duration = 0.1\noutputs = [\"sensor.a_z\"]\n", "outputs", 3, "not a Real output"),
 ]
 

@@ -466,7 +466,7 @@ def cases(spec: Spec, defaults: dict, fmu_sha256: str) -> list[Case]:
 def check_against_fmu(spec: Spec, md, initialize, block_outputs: list[str] | None = None) -> None:
     """The checks that need the FMU: outputs and parameters it has, and every layout the sweep
     will cut fits the tooth (the FMU's own initialization decides, through `initialize`, which
-    raises with the FMU's message). Preset pits are tried at the corners of their ranges.
+    raises with the FMU's message). Preset pits are tried at every corner of their ranges.
     `block_outputs`: the outputs an FMI 3.0 archive hands over in blocks (None for FMI 2.0)."""
     r = _Reader(spec.path, spec.lines)
     variables = {v.name: v for v in md.modelVariables}
@@ -518,11 +518,15 @@ def check_against_fmu(spec: Spec, md, initialize, block_outputs: list[str] | Non
 
 
 def _corners(variants: list[dict]) -> list[dict]:
-    """The smallest and the largest size of each varied key, all at once (the pits that reach
-    lowest, and the ones that reach highest and widest and deepest)."""
+    """Every corner of the box the pit sizes span: each varied key at its smallest or largest
+    size, in all combinations (at most 2^4). Whether a pit fits the tooth changes one way along
+    each size (a lower centre or a taller pit reaches lower, a higher or taller one higher, a
+    wider one nearer the face edges, a deeper one further into the tooth), so a box whose
+    corners fit holds no pit that does not; the two corners with all sizes smallest or all
+    largest are not enough (a low centre with a tall pit reaches below the active flank when
+    neither does)."""
     if not variants or not variants[0]:
         return [{}]
     keys = list(variants[0])
-    lo = {k: min(v[k] for v in variants) for k in keys}
-    hi = {k: max(v[k] for v in variants) for k in keys}
-    return [lo, hi]
+    ends = [sorted({min(v[k] for v in variants), max(v[k] for v in variants)}) for k in keys]
+    return [dict(zip(keys, corner)) for corner in itertools.product(*ends)]
