@@ -23,7 +23,7 @@ import xarray as xr
 import zarr
 from pittedgear import PITTING_LEVELS
 from pittedgear.runner import Record
-from pittedgear.spectra import add_noise, features
+from pittedgear.spectra import add_noise, features, line_amplitudes
 from pittedgear.sweep import ChunkEncoder, signal_codec, write_file
 
 CUSTOM = "1.9, 10, 0.3, 0.2, 0.4; 2.3, 4, 0.2, 0.2, 0.3"
@@ -434,3 +434,18 @@ def test_the_workers_chunk_bytes_are_zarrs(samples, chunk, tmp_path):
         assert data == (tmp_path / "z.zarr" / "s" / encode((0, j))).read_bytes(), j
         write_file(tmp_path / "z.zarr" / "s" / encode((1, j)), data)
     assert np.array_equal(a[1, :], x)
+
+
+@pytest.mark.parametrize("n", [51200, 51163])
+def test_line_amplitudes_are_the_dft_at_each_line(n):
+    """On a bin the FFT's, off a bin (a record of no whole number of periods) the DFT at the
+    line itself, computed in blocks: both equal the direct sum."""
+    fs = 51200.0
+    j = np.arange(n)
+    x = 0.7 * np.sin(2 * np.pi * 437.3 * j / fs) + 1e-3 * np.random.default_rng(3).standard_normal(n) + 5.0
+    hz = np.array([437.3, 1000.7, 12.34, 100.0, 475.0, 25_000.5])
+    got = line_amplitudes(x, fs, hz)
+    d = x - x.mean()
+    direct = np.array([2 * np.abs(np.dot(d, np.exp(-2j * np.pi * f * j / fs))) / n for f in hz])
+    np.testing.assert_allclose(got, direct, rtol=1e-9, atol=1e-13)
+    assert abs(got[0] - 0.7) < 0.02  # the sine's amplitude, leaking a little off its bin

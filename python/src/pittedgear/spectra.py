@@ -81,10 +81,24 @@ def _centred_line_amplitudes(x: np.ndarray, fs: float, hz) -> np.ndarray:
     out[on_bin] = 2.0 * np.abs(spectrum[np.round(bins[on_bin]).astype(int)]) / n
     off_bin = np.flatnonzero(~on_bin)
     if len(off_bin):
-        j = np.arange(n)
-        for i in off_bin:
-            out[i] = 2.0 * np.abs(np.dot(x, np.exp(-2j * np.pi * hz[i] * j / fs))) / n
+        out[off_bin] = 2.0 * np.abs(_dft_at(x, hz[off_bin] / fs)) / n
     return out
+
+
+def _dft_at(x: np.ndarray, cycles_per_sample: np.ndarray) -> np.ndarray:
+    """Σ_j x_j e^{-2πi ν j} for each ν of `cycles_per_sample`, with j = kB + r split into blocks
+    of B samples: Σ_k e^{-2πi ν kB} Σ_r x_{kB+r} e^{-2πi ν r}. Two matrix products and
+    n/B + B complex exponentials per frequency instead of n (the exponentials were the cost:
+    25 off-bin lines of a 51 200-sample record took tens of ms)."""
+    n = len(x)
+    block = max(1, int(np.sqrt(n)))
+    rows = -(-n // block)
+    padded = np.zeros(rows * block)
+    padded[:n] = x
+    nu = np.asarray(cycles_per_sample, dtype=float)
+    within = np.exp(-2j * np.pi * np.outer(np.arange(block), nu))  # (B, lines)
+    starts = np.exp(-2j * np.pi * np.outer(np.arange(rows) * block, nu))  # (rows, lines)
+    return np.sum(starts * (padded.reshape(rows, block) @ within), axis=0)
 
 
 def kurtosis(x: np.ndarray) -> float:
