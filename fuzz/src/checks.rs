@@ -48,18 +48,20 @@ fn snapshot_input(data: &[u8]) -> Option<Vec<u8>> {
     Some(blob)
 }
 
-/// A refusal (or warning) is logged with its status.
-fn assert_logged(s: &Slave, status: c_int, what: &str) {
+/// A refusal (or warning) is logged with its status; returns the messages logged with it.
+fn assert_logged(s: &Slave, status: c_int, what: &str) -> Vec<String> {
     assert_ne!(status, FATAL, "{what}: fmi2Fatal (a caught panic?)");
-    if LOGGED.contains(&status) {
-        let lines = s.sink.take();
-        assert!(
-            lines
-                .iter()
-                .any(|l| l.status == status && !l.message.is_empty()),
-            "{what} returned {status} without logging a message: {lines:?}"
-        );
+    if !LOGGED.contains(&status) {
+        return Vec::new();
     }
+    let lines = s.sink.take();
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.status == status && !l.message.is_empty()),
+        "{what} returned {status} without logging a message: {lines:?}"
+    );
+    lines.into_iter().map(|l| l.message).collect()
 }
 
 /// Every real variable read with fmi2OK is finite.
@@ -117,20 +119,25 @@ fn bounded_step(s: &Slave, h: f64, grid_steps: f64) -> f64 {
 
 /// Deserializes and sets `blob`; the first status that is not OK, or OK.
 fn restore_checked(s: &Slave, blob: &[u8], what: &str) -> c_int {
+    restore_logged(s, blob, what).0
+}
+
+/// [`restore_checked`], with the messages the refusal logged.
+fn restore_logged(s: &Slave, blob: &[u8], what: &str) -> (c_int, Vec<String>) {
     let mut st: C = std::ptr::null_mut();
     let status = unsafe {
         (s.api.de_serialize_fmu_state)(s.c, blob.as_ptr().cast::<c_char>(), blob.len(), &mut st)
     };
-    assert_logged(s, status, what);
+    let messages = assert_logged(s, status, what);
     if status != OK {
         assert!(st.is_null(), "{what}: a refused blob left a handle");
         assert_eq!(status, ERROR, "{what}: refusal is not fmi2Error");
-        return status;
+        return (status, messages);
     }
     let status = unsafe { (s.api.set_fmu_state)(s.c, st) };
-    assert_logged(s, status, what);
+    let messages = assert_logged(s, status, what);
     assert_eq!(unsafe { (s.api.free_fmu_state)(s.c, &mut st) }, OK);
-    status
+    (status, messages)
 }
 
 struct Host {
@@ -169,7 +176,11 @@ pub fn snapshot_capi(data: &[u8]) {
         }
         assert_ne!(state(s), State::Fatal);
         let first = s.serialize();
-        assert_eq!(restore_checked(s, &first, "re-serialized blob"), OK);
+        let (status, refusal) = restore_logged(s, &first, "re-serialized blob");
+        assert_eq!(
+            status, OK,
+            "the instance's own state is refused: {refusal:?}"
+        );
         assert_eq!(s.serialize(), first, "restoring is not a fixed point");
         if state(s) != State::StepComplete {
             return;
