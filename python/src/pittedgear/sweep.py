@@ -214,8 +214,7 @@ UNITS = {"pit_u": "mm", "pit_a": "mm", "pit_b": "mm", "pit_depth": "mm", "speed_
 
 def signal_codec():
     """The signals' compression: LZ4 after byte shuffling (blosc) packs the gear pair's signals
-    as tightly as zarr's default (zstd) at about half the client's CPU time per case
-    (docs/benchmarks.md)."""
+    as tightly as zarr's default (zstd) in about a third of the CPU time (docs/benchmarks.md)."""
     from zarr.codecs import BloscCodec
 
     return BloscCodec(cname="lz4", clevel=5, shuffle="shuffle", typesize=8)
