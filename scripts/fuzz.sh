@@ -86,11 +86,18 @@ for t in "${RUN[@]}"; do
     # a clean run is not luck of the draw. Timed runs draw a fresh seed each time.
     budget=(-max_total_time="$SECONDS_EACH")
     what="$SECONDS_EACH s"
+    seeds=("fuzz/corpus/$t")
+    mkdir -p "$corpus" "$OUT/artifacts/$t" "$OUT/logs"
     if [[ $TARGET == check ]]; then
-        budget=(-runs="${CHECK_RUNS[$t]}" -seed=1)
+        # libFuzzer reads a corpus folder in the file system's directory order, which differs
+        # between file systems, and shuffles from there: the same seed on another machine
+        # would try other inputs. Named files are read in the order given.
+        list="$OUT/logs/$t.seeds"
+        (cd "fuzz/corpus/$t" && LC_ALL=C ls) | sed "s|^|fuzz/corpus/$t/|" | paste -sd, | tr -d "\n" >"$list"
+        budget=(-runs="${CHECK_RUNS[$t]}" -seed=1 -seed_inputs=@"$list")
+        seeds=()
         what="${CHECK_RUNS[$t]} inputs, seed 1"
     fi
-    mkdir -p "$corpus" "$OUT/artifacts/$t" "$OUT/logs"
     log="$OUT/logs/$t.log"
     printf '\nfuzz.sh: %s for %s (sanitizer %s), log %s\n' "$t" "$what" "$SANITIZER" "$log"
     # The workspace's own model descriptions are tens of kB; libFuzzer's default cap is 4 kB.
@@ -104,7 +111,7 @@ for t in "${RUN[@]}"; do
     t0=$SECONDS
     # LeakSanitizer reports (and fails on) leaks at the end of each input; the committed seeds
     # are read, never written.
-    cargo fuzz run "${FUZZ_FLAGS[@]}" "$t" "$corpus" "fuzz/corpus/$t" -- \
+    cargo fuzz run "${FUZZ_FLAGS[@]}" "$t" "$corpus" "${seeds[@]}" -- \
         "${budget[@]}" -timeout="$timeout" -rss_limit_mb=2048 -print_final_stats=1 \
         "${max_len[@]}" -artifact_prefix="$OUT/artifacts/$t/" >"$log" 2>&1 || rc=$?
     done_line=$(grep -E '^#[0-9]+[[:space:]]+DONE' "$log" | tail -n1 || true)

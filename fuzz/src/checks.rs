@@ -155,7 +155,9 @@ thread_local! {
 /// Target `snapshot_capi`: a blob through fmi2DeSerializeFMUstate + fmi2SetFMUstate into an
 /// initialized instance, then a few steps. Refused blobs are refused with fmi2Error and a
 /// message; an accepted one restores to a fixed point (serialize → restore → serialize gives
-/// the same bytes) and steps to finite outputs or refuses the step.
+/// the same bytes) and steps to finite outputs or refuses the step. Whatever the blob did,
+/// the instance then restores the state it started from: that check belongs to this input,
+/// not to the next one, so a failing input reproduces on its own.
 pub fn snapshot_capi(data: &[u8]) {
     let Some(blob) = snapshot_input(data) else {
         return;
@@ -169,34 +171,43 @@ pub fn snapshot_capi(data: &[u8]) {
             Host { slave, reference }
         });
         let s = &host.slave;
-        assert_eq!(restore_checked(s, &host.reference, "reference"), OK);
         s.sink.take();
-        if restore_checked(s, &blob, "fuzzed blob") != OK {
-            return;
-        }
-        assert_ne!(state(s), State::Fatal);
-        let first = s.serialize();
-        let (status, refusal) = restore_logged(s, &first, "re-serialized blob");
+        restore_and_step(s, &blob);
+        let (status, refusal) = restore_logged(s, &host.reference, "reference");
         assert_eq!(
             status, OK,
-            "the instance's own state is refused: {refusal:?}"
+            "the starting state is refused after the blob: {refusal:?}"
         );
-        assert_eq!(s.serialize(), first, "restoring is not a fixed point");
-        if state(s) != State::StepComplete {
-            return;
-        }
-        assert_reals_finite(s, "restored outputs");
-        // A forged state may spend the whole budget of every internal step: one or two per call.
-        let h = bounded_step(s, 1.0 / 51_200.0, 2.0);
-        for _ in 0..3 {
-            let status = s.step(time(s), h);
-            assert_logged(s, status, "step after restore");
-            if !matches!(status, OK | WARNING) {
-                break;
-            }
-            assert_reals_finite(s, "outputs after a step");
-        }
+        s.sink.take();
     });
+}
+
+fn restore_and_step(s: &Slave, blob: &[u8]) {
+    if restore_checked(s, blob, "fuzzed blob") != OK {
+        return;
+    }
+    assert_ne!(state(s), State::Fatal);
+    let first = s.serialize();
+    let (status, refusal) = restore_logged(s, &first, "re-serialized blob");
+    assert_eq!(
+        status, OK,
+        "the instance's own state is refused: {refusal:?}"
+    );
+    assert_eq!(s.serialize(), first, "restoring is not a fixed point");
+    if state(s) != State::StepComplete {
+        return;
+    }
+    assert_reals_finite(s, "restored outputs");
+    // A forged state may spend the whole budget of every internal step: one or two per call.
+    let h = bounded_step(s, 1.0 / 51_200.0, 2.0);
+    for _ in 0..3 {
+        let status = s.step(time(s), h);
+        assert_logged(s, status, "step after restore");
+        if !matches!(status, OK | WARNING) {
+            break;
+        }
+        assert_reals_finite(s, "outputs after a step");
+    }
 }
 
 /// Target `snapshot_decode`: `fmi_glue::snapshot::Snapshot::decode` with the gear model's
