@@ -7,16 +7,17 @@ store takes (trusting unchanged chunk files, and with --verify re-hashing every 
     PY="$(bash scripts/venv.sh)"
     "$PY" examples/sweeps/benchmark.py [--repeats 3] [--cases 64] [--duration 1.0] [--paths fmi2,fmi3]
 
-Overhead per case = (workers x wall time after start-up - sum of the cases' simulation times)
-/ cases: everything but the FMU's initialization and stepping, as a share of the median case's
+Overhead per case = (workers x the running time - sum of the cases' simulation times) / cases,
+the running time being the wall time from the workers holding the FMU to the last case written: everything but the FMU's initialization and stepping, as a share of the median case's
 simulation time. It is split into what the numbers can tell apart: in the workers, noise and
 features (`post`) and the rest of the task outside the FMU calls (`task`: reset, argument
 conversion); in the client, writing the store (`write`, on the two cores the workers use); the
 remainder is scheduling, moving the samples, the client's other work and workers idle at the
 end. The client's CPU time per case (its process, which also runs the local cluster's
 scheduler) is printed too: unlike the wall-time split it does not grow with the machine's load.
-Start-up (the local cluster's processes, the FMU sent to and unpacked by each worker) is
-reported apart. The machine's 1-minute load average is printed with each run: the numbers mean
+Start-up (the local cluster's processes, the FMU sent to and unpacked by each worker) and
+teardown (the cluster closed, the store's metadata consolidated) are paid once per sweep, not per
+case, and are reported apart; the wall time and its speed-up include them. The machine's 1-minute load average is printed with each run: the numbers mean
 something only on an otherwise idle machine."""
 
 from __future__ import annotations
@@ -85,9 +86,9 @@ def main(argv=None) -> int:
                 verify = time.perf_counter() - t
                 assert again.skipped == args.cases, again
                 sim = xr.open_zarr(store).seconds.values
-                after = s.seconds - s.startup_seconds
-                overhead = (workers * after - sim.sum()) / args.cases
-                x = {"wall": wall, "after_start": after, "startup": s.startup_seconds,
+                running = s.seconds - s.startup_seconds - s.teardown_seconds
+                overhead = (workers * running - sim.sum()) / args.cases
+                x = {"wall": wall, "running": running, "startup": s.startup_seconds, "teardown": s.teardown_seconds,
                      "case": float(np.median(sim)), "overhead": overhead,
                      "post": s.post_seconds / args.cases,
                      "task": (s.task_seconds - s.simulation_seconds - s.post_seconds) / args.cases,
@@ -96,7 +97,8 @@ def main(argv=None) -> int:
                      "load": (load_before, load_after)}
                 x["rest"] = x["overhead"] - x["post"] - x["task"] - x["write"]
                 rows[path, workers].append(x)
-                print(f"repeat {r + 1}, {path}, {workers} worker(s): {wall:.2f} s ({x['startup']:.2f} s start-up), "
+                print(f"repeat {r + 1}, {path}, {workers} worker(s): {wall:.2f} s ({x['startup']:.2f} s start-up, "
+                      f"{x['teardown']:.2f} s teardown), "
                       f"median case {x['case'] * 1000:.1f} ms, overhead {x['overhead'] * 1000:.1f} ms/case "
                       f"({x['overhead'] / x['case']:.1%}), resume {resume:.2f} s (--verify {verify:.2f} s), "
                       f"load {load_before:.2f} -> {load_after:.2f}", flush=True)
@@ -110,8 +112,9 @@ def main(argv=None) -> int:
           f"median {statistics.median(loads):.1f}):")
     for path in paths:
         for w in (1, 2):
-            print(f"  {path}, {w} worker(s): wall {med(path, w, 'wall'):.2f} s, after start-up "
-                  f"{med(path, w, 'after_start'):.2f} s, median case {med(path, w, 'case') * 1000:.1f} ms, "
+            print(f"  {path}, {w} worker(s): wall {med(path, w, 'wall'):.2f} s (start-up "
+                  f"{med(path, w, 'startup'):.2f} s, running {med(path, w, 'running'):.2f} s, teardown "
+                  f"{med(path, w, 'teardown'):.2f} s), median case {med(path, w, 'case') * 1000:.1f} ms, "
                   f"overhead {med(path, w, 'overhead') * 1000:.1f} ms/case = "
                   f"{med(path, w, 'overhead') / med(path, w, 'case'):.1%} of a case "
                   f"(workers: post {med(path, w, 'post') * 1000:.1f}, task {med(path, w, 'task') * 1000:.1f}; "
@@ -120,7 +123,7 @@ def main(argv=None) -> int:
                   f"resume of the finished store {med(path, w, 'resume'):.2f} s (re-hashing every case, "
                   f"--verify: {med(path, w, 'verify'):.2f} s)")
         print(f"  {path} speed-up 2 vs 1 workers: {med(path, 1, 'wall') / med(path, 2, 'wall'):.2f}x (wall), "
-              f"{med(path, 1, 'after_start') / med(path, 2, 'after_start'):.2f}x (after start-up)")
+              f"{med(path, 1, 'running') / med(path, 2, 'running'):.2f}x (running)")
     if len(paths) == 2:
         for w in (1, 2):
             print(f"  fmi2 / fmi3 with {w} worker(s): {med('fmi2', w, 'wall') / med('fmi3', w, 'wall'):.2f}x (wall), "

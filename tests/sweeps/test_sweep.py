@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -116,6 +117,11 @@ def test_local_cluster_stores_what_a_direct_run_gives(local_store, direct):
     spec, store, r = local_store
     assert "8 cases, 0 already done, 8 run, 0 failed" in r.stdout and "on 2 workers" in r.stdout, r.stdout
     assert "8/8" in r.stderr and "case/s" in r.stderr, r.stderr  # the progress bar, with its rate and ETA
+    # The once-per-sweep costs are parts of the total, each measured (not 0) and together less.
+    m = re.search(r"in ([\d.]+) s on 2 workers \(start-up ([\d.]+) s, teardown ([\d.]+) s;", r.stdout)
+    assert m, r.stdout
+    total, startup, teardown = map(float, m.groups())
+    assert startup > 0 and teardown > 0 and startup + teardown < total, r.stdout
     ds = assert_equal_to_direct_runs(store, direct, ["sensor.a_y", "mesh.force"])
     assert len(set(ds.worker.values)) == 2  # both processes ran cases
 

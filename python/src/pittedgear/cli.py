@@ -56,7 +56,8 @@ def main(argv=None) -> int:
     per_case = summary.simulation_seconds / summary.done if summary.done else float("nan")
     print(f"{args.out}: {summary.cases} cases, {summary.skipped} already done, {summary.done} run, "
           f"{len(summary.failed)} failed, in {summary.seconds:.1f} s on {summary.workers} workers"
-          + (f" (simulation {per_case:.3f} s per case)" if ran else ""))
+          + (f" (start-up {summary.startup_seconds:.2f} s, teardown {summary.teardown_seconds:.2f} s; "
+             f"simulation {per_case:.3f} s per case)" if ran else ""))
     for i, err in summary.failed:
         print(f"  case {i}: {err}", file=sys.stderr)
     return 1 if summary.failed else 0

@@ -489,6 +489,7 @@ class Summary:
     task_seconds: float
     workers: int
     startup_seconds: float = 0.0  # of `seconds`: until the workers held the FMU
+    teardown_seconds: float = 0.0  # of `seconds`: after the last case was written (cluster closed, metadata)
     write_seconds: float = 0.0  # of `seconds`: the client writing the store
     post_seconds: float = 0.0  # summed over the cases: noise and features, in the workers
     client_cpu_seconds: float = 0.0  # CPU time of this process while cases ran (local cluster: with the scheduler)
@@ -621,6 +622,7 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
             cpu1 = time.process_time()
         finally:
             writer.flush()
+            t_written = time.perf_counter()
             if scheduler:
                 try:  # an existing cluster outlives the sweep: its workers let go of the FMU
                     client.unregister_worker_plugin(PLUGIN)
@@ -638,7 +640,9 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
         # opens the store without one listing per array.
         warnings.simplefilter("ignore")
         zarr.consolidate_metadata(str(out))
+    t_end = time.perf_counter()
     return Summary(cases=len(case_list), skipped=skipped, done=len(todo) - len(failed), failed=failed,
-                   seconds=time.perf_counter() - t0, simulation_seconds=sim, task_seconds=task, workers=n_workers,
-                   startup_seconds=startup, write_seconds=writer.write_seconds, post_seconds=post,
+                   seconds=t_end - t0, simulation_seconds=sim, task_seconds=task, workers=n_workers,
+                   startup_seconds=startup, teardown_seconds=t_end - t_written if todo else 0.0,
+                   write_seconds=writer.write_seconds, post_seconds=post,
                    client_cpu_seconds=cpu1 - cpu0 if todo else 0.0)
