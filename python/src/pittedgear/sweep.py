@@ -281,17 +281,19 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
     lines = sideband_lines(1.0, 0.0)
 
     def arr(name, data=None, *, dims, dtype=None, shape=None, chunks=None, fill=None, attrs=None, compressors="auto"):
+        # The attributes go in with the array's metadata: set afterwards, each is one more
+        # metadata write (a few ms each, about 40 of them for a new store).
+        attributes = {**({"units": UNITS[name]} if name in UNITS else {}), **(attrs or {})}
         if data is not None:
             data = np.asarray(data)
             a = root.create_array(name, shape=data.shape, dtype=data.dtype if dtype is None else dtype,
-                                  chunks=chunks or data.shape, dimension_names=dims, fill_value=fill)
+                                  chunks=chunks or data.shape, dimension_names=dims, fill_value=fill,
+                                  attributes=attributes)
             a[...] = data
         else:
             a = root.create_array(name, shape=shape, dtype=dtype, chunks=chunks or shape,
-                                  dimension_names=dims, fill_value=fill, compressors=compressors)
-        a.attrs.update(attrs or {})
-        if name.split("/")[-1] in UNITS:
-            a.attrs["units"] = UNITS[name]
+                                  dimension_names=dims, fill_value=fill, compressors=compressors,
+                                  attributes=attributes)
         return a
 
     label = {
@@ -331,8 +333,9 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
         arr(o, shape=(n, t), dtype=np.float64, dims=["case", "time"], fill=math.nan, chunks=(1, chunk_t),
             compressors=signal_codec(),
             attrs={"coordinates": coords})
-    root.attrs.update({**provenance, "store_format": STORE_FORMAT, "feature_output": feature_output,
-                       "status_codes": {"pending": PENDING, "done": DONE, "failed": FAILED}})
+    # One metadata write (`attrs.update` writes once per key).
+    root.update_attributes({**provenance, "store_format": STORE_FORMAT, "feature_output": feature_output,
+                            "status_codes": {"pending": PENDING, "done": DONE, "failed": FAILED}})
     return root
 
 
