@@ -26,6 +26,7 @@ import shutil
 import sys
 import tempfile
 import time
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
@@ -540,6 +541,36 @@ def prepare(spec: Spec):
     return sha, case_list, provenance, z1
 
 
+def _connect(scheduler: str | None, workers: int | None):
+    """The Dask client and the local cluster it owns (None on an existing cluster)."""
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        return Client(scheduler, timeout="30s"), None
+    cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
+                           dashboard_address=":0", silence_logs=40)
+    return Client(cluster), cluster
+
+
+def _connect_in_background(scheduler: str | None, workers: int | None) -> Future:
+    pool = ThreadPoolExecutor(1, thread_name_prefix="pittedgear-connect")
+    try:
+        return pool.submit(_connect, scheduler, workers)
+    finally:
+        pool.shutdown(wait=False)  # the submitted call still runs to its end
+
+
+def _disconnect(client, cluster, *, scheduler: str | None) -> None:
+    if scheduler:
+        try:  # an existing cluster outlives the sweep: its workers let go of the FMU
+            client.unregister_worker_plugin(PLUGIN)
+        except Exception:
+            pass
+    client.close()
+    if cluster is not None:
+        cluster.close()
+
+
 def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | None = None,
         overwrite: bool = False, progress: bool = True, verify: bool = False, cases_per_task: int | None = None,
         log=print) -> Summary:
@@ -549,17 +580,26 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
     sha, case_list, provenance, z1 = prepare(spec)
     feature_output = "sensor.a_y" if "sensor.a_y" in spec.outputs else spec.outputs[0]
     out = Path(out)
-    if out.exists() and not overwrite:
-        root, done = _open_for_resume(out, case_list, spec, verify=verify)
-    else:
-        if out.exists():
-            shutil.rmtree(out)
-        root, done = _create(out, spec, case_list, provenance, feature_output), np.zeros(len(case_list), bool)
+    resume = out.exists() and not overwrite
+    t0 = time.perf_counter()
+    # A new store runs every case, so the workers can start while it is created (about a
+    # fifth of a second of metadata writes; a resume learns what is left only from the store).
+    connecting = _connect_in_background(scheduler, workers) if case_list and not resume else None
+    try:
+        if resume:
+            root, done = _open_for_resume(out, case_list, spec, verify=verify)
+        else:
+            if out.exists():
+                shutil.rmtree(out)
+            root, done = _create(out, spec, case_list, provenance, feature_output), np.zeros(len(case_list), bool)
+    except BaseException:
+        if connecting is not None and connecting.exception() is None:
+            _disconnect(*connecting.result(), scheduler=scheduler)
+        raise
     todo = [c for c in case_list if not done[c.index]]
     skipped = len(case_list) - len(todo)
     if skipped:
         log(f"resuming {out}: {skipped} of {len(case_list)} cases done (content hashes match), {len(todo)} to run")
-    t0 = time.perf_counter()
     failed: list[tuple[int, str]] = []
     sim = task = post = 0.0
     n_workers = 0
@@ -567,20 +607,13 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
     encoder = writer.encoder
     startup = 0.0
     if todo:
-        from distributed import Client, LocalCluster, as_completed
+        from distributed import as_completed
         from tqdm import tqdm
 
-        cluster = None
-        if scheduler:
-            client = Client(scheduler, timeout="30s")
-        else:
-            n = workers or os.cpu_count() or 1
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                                   silence_logs=40)
-            client = Client(cluster)
+        client, cluster = connecting.result() if connecting is not None else _connect(scheduler, workers)
         try:
             client.register_plugin(FmuPlugin(spec.fmu.read_bytes(), sha), name=PLUGIN)
-            n_workers = len(client.scheduler_info(n_workers=-1)["workers"]) if scheduler else n
+            n_workers = len(client.scheduler_info(n_workers=-1)["workers"]) if scheduler else len(cluster.workers)
             startup = time.perf_counter() - t0
             tasks = [Task(index=c.index, hash=c.hash, fmu_sha256=sha, values=c.values,
                           sample_rate=spec.sample_rate, transient=spec.transient, duration=spec.duration,
@@ -626,14 +659,7 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
         finally:
             writer.flush()
             t_written = time.perf_counter()
-            if scheduler:
-                try:  # an existing cluster outlives the sweep: its workers let go of the FMU
-                    client.unregister_worker_plugin(PLUGIN)
-                except Exception:
-                    pass
-            client.close()
-            if cluster is not None:
-                cluster.close()
+            _disconnect(client, cluster, scheduler=scheduler)
     import zarr
 
     import warnings
