@@ -72,6 +72,18 @@ started=$SECONDS
 cargo fuzz build "${FUZZ_FLAGS[@]}" || die "cargo fuzz build"
 printf 'fuzz.sh: build took %d s\n' $((SECONDS - started))
 
+# `check` runs without address randomization where the kernel allows it (setarch -R).
+RUNNER=()
+NO_ASLR=
+if [[ $TARGET == check ]]; then
+    if setarch "$(uname -m)" -R true 2>/dev/null; then
+        RUNNER=(setarch "$(uname -m)" -R)
+        NO_ASLR=1
+    else
+        printf 'fuzz.sh: setarch -R is refused here: addresses are randomized, so the run may differ from the last\n'
+    fi
+fi
+
 SUMMARY=()
 for t in "${RUN[@]}"; do
     corpus="$OUT/corpus/$t"
@@ -94,9 +106,12 @@ for t in "${RUN[@]}"; do
         # would try other inputs. Named files are read in the order given.
         list="$OUT/logs/$t.seeds"
         (cd "fuzz/corpus/$t" && LC_ALL=C ls) | sed "s|^|fuzz/corpus/$t/|" | paste -sd, | tr -d "\n" >"$list"
-        budget=(-runs="${CHECK_RUNS[$t]}" -seed=1 -seed_inputs=@"$list")
+        # Two more things make a run differ from the last with the same seed: libFuzzer rereads
+        # its output folder every second (-reload), and it takes the operands of comparisons as
+        # mutation hints, addresses among them, which ASLR moves.
+        budget=(-runs="${CHECK_RUNS[$t]}" -seed=1 -seed_inputs=@"$list" -reload=0)
         seeds=()
-        what="${CHECK_RUNS[$t]} inputs, seed 1"
+        what="${CHECK_RUNS[$t]} inputs, seed 1${NO_ASLR:+, no ASLR}"
     fi
     log="$OUT/logs/$t.log"
     printf '\nfuzz.sh: %s for %s (sanitizer %s), log %s\n' "$t" "$what" "$SANITIZER" "$log"
@@ -111,7 +126,7 @@ for t in "${RUN[@]}"; do
     t0=$SECONDS
     # LeakSanitizer reports (and fails on) leaks at the end of each input; the committed seeds
     # are read, never written.
-    cargo fuzz run "${FUZZ_FLAGS[@]}" "$t" "$corpus" "${seeds[@]}" -- \
+    "${RUNNER[@]}" cargo fuzz run "${FUZZ_FLAGS[@]}" "$t" "$corpus" "${seeds[@]}" -- \
         "${budget[@]}" -timeout="$timeout" -rss_limit_mb=2048 -print_final_stats=1 \
         "${max_len[@]}" -artifact_prefix="$OUT/artifacts/$t/" >"$log" 2>&1 || rc=$?
     done_line=$(grep -E '^#[0-9]+[[:space:]]+DONE' "$log" | tail -n1 || true)
