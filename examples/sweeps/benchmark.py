@@ -8,7 +8,8 @@ store takes (trusting unchanged chunk files, and with --verify re-hashing every 
     "$PY" examples/sweeps/benchmark.py [--repeats 3] [--cases 64] [--duration 1.0] [--paths fmi2,fmi3]
 
 Overhead per case = (workers x the running time - sum of the cases' simulation times) / cases,
-the running time being the wall time from the workers holding the FMU to the last case written: everything but the FMU's initialization and stepping, as a share of the median case's
+the running time being the wall time from the workers holding the FMU to the last case written:
+everything but the FMU's initialization and stepping, as a share of the median case's
 simulation time. It is split into what the numbers can tell apart: in the workers, noise and
 features (`post`) and the rest of the task outside the FMU calls (`task`: reset, argument
 conversion); in the client, writing the store (`write`, on the two cores the workers use); the
@@ -16,8 +17,9 @@ remainder is scheduling, moving the samples, the client's other work and workers
 end. The client's CPU time per case (its process, which also runs the local cluster's
 scheduler) is printed too: unlike the wall-time split it does not grow with the machine's load.
 Start-up (the local cluster's processes, the FMU sent to and unpacked by each worker) and
-teardown (the cluster closed, the store's metadata consolidated) are paid once per sweep, not per
-case, and are reported apart; the wall time and its speed-up include them. The machine's 1-minute load average is printed with each run: the numbers mean
+teardown (the cluster closed, the store's metadata consolidated) are paid once per sweep, not
+per case, and are reported apart; the wall time and its speed-up include them. The machine's
+1-minute load average is printed with each run: the numbers mean
 something only on an otherwise idle machine."""
 
 from __future__ import annotations

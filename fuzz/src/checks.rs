@@ -117,12 +117,8 @@ fn bounded_step(s: &Slave, h: f64, grid_steps: f64) -> f64 {
     }
 }
 
-/// Deserializes and sets `blob`; the first status that is not OK, or OK.
-fn restore_checked(s: &Slave, blob: &[u8], what: &str) -> c_int {
-    restore_logged(s, blob, what).0
-}
-
-/// [`restore_checked`], with the messages the refusal logged.
+/// Deserializes and sets `blob`: the first status that is not OK (or OK), with the messages
+/// its refusal logged.
 fn restore_logged(s: &Slave, blob: &[u8], what: &str) -> (c_int, Vec<String>) {
     let mut st: C = std::ptr::null_mut();
     let status = unsafe {
@@ -183,7 +179,7 @@ pub fn snapshot_capi(data: &[u8]) {
 }
 
 fn restore_and_step(s: &Slave, blob: &[u8]) {
-    if restore_checked(s, blob, "fuzzed blob") != OK {
+    if restore_logged(s, blob, "fuzzed blob").0 != OK {
         return;
     }
     assert_ne!(state(s), State::Fatal);

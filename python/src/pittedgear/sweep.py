@@ -391,8 +391,9 @@ def _open_for_resume(out: Path, case_list: list[Case], spec: Spec, *, verify: bo
     done = np.zeros(len(case_list), dtype=bool)
     renewed = False
     arrays = {o: root[o] for o in spec.outputs}
+    signal_arrays = list(arrays.values())
     for i in np.flatnonzero(status == DONE):
-        files = chunk_files(root, list(arrays.values()), i)
+        files = chunk_files(root, signal_arrays, i)
         now = chunk_fingerprint(files)
         if now and now == stats[i] and not verify:
             done[i] = True
@@ -435,6 +436,7 @@ class StoreWriter:
         self.root, self.spec = root, spec
         # Opened once: each opening reads the array's metadata from the store.
         self.signal_arrays = {o: root[o] for o in spec.outputs}
+        self.signal_list = list(self.signal_arrays.values())
         encoders = {repr(e): e for e in map(ChunkEncoder.of, self.signal_arrays.values())}  # NaN != NaN
         if len(encoders) != 1:
             raise StoreMismatch(f"the signal arrays are encoded differently: {list(encoders)}")
@@ -455,7 +457,7 @@ class StoreWriter:
             m["status"][i] = FAILED
         else:
             f = result["features"]
-            files = chunk_files(self.root, list(self.signal_arrays.values()), i)
+            files = chunk_files(self.root, self.signal_list, i)
             for path, data in zip(files, (c for o in self.signal_arrays for c in result["chunks"][o]), strict=True):
                 write_file(path, data)
             for name in ("sideband", "sideband_hz", "mesh_harmonic", "rms", "kurtosis"):
