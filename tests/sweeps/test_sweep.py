@@ -455,3 +455,34 @@ def test_line_amplitudes_are_the_dft_at_each_line(n):
     direct = np.array([2 * np.abs(np.dot(d, np.exp(-2j * np.pi * f * j / fs))) / n for f in hz])
     np.testing.assert_allclose(got, direct, rtol=1e-9, atol=1e-13)
     assert abs(got[0] - 0.7) < 0.02  # the sine's amplitude, leaking a little off its bin
+
+
+GLIBC = sys.platform == "linux" and __import__("platform").libc_ver()[0] == "glibc"
+
+
+@pytest.mark.skipif(not GLIBC, reason="glibc's malloc thresholds")
+def test_a_worker_keeps_the_memory_a_case_frees():
+    """Under the trim threshold Dask's nanny sets, every 400 kB array is mapped afresh and its
+    pages faulted in again; with `keep_freed_memory` the next array reuses them, and with
+    keep=False a worker goes back to giving memory back."""
+    script = """
+import resource, numpy as np
+from pittedgear.sweep import keep_freed_memory
+
+def faults():
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    for _ in range(50):
+        x = np.ones(51200)
+        del x
+    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before
+
+faults()
+print(faults(), keep_freed_memory(), faults(), faults(), keep_freed_memory(False), faults())
+"""
+    env = dict(os.environ, MALLOC_TRIM_THRESHOLD_="65536")
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env, timeout=60)
+    assert r.returncode == 0, r.stderr
+    trimmed, kept_ok, _, kept, restored_ok, restored = r.stdout.split()
+    # 50 arrays of 100 pages each: nearly all faulted in anew, then nearly none.
+    assert kept_ok == "True" and restored_ok == "True", r.stdout
+    assert int(trimmed) > 50 * 80 and int(kept) < 50 * 5 and int(restored) > 50 * 80, r.stdout

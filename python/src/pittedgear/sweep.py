@@ -31,6 +31,9 @@ from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
+# numcodecs at import: a worker imports this module when the plugin arrives, at start-up, not
+# in its first case (10 ms there).
+import numcodecs
 import numpy as np
 
 from . import __version__
@@ -56,20 +59,67 @@ class StoreMismatch(RuntimeError):
 from distributed.diagnostics.plugin import WorkerPlugin  # noqa: E402
 
 
+#: glibc's mallopt parameters and the thresholds a worker runs its cases with, bytes: 32 MiB is
+#: the largest mmap threshold glibc takes on 64-bit systems (a 10 s record at 51.2 kHz is 4 MB).
+M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
+WORKER_MMAP_THRESHOLD, WORKER_TRIM_THRESHOLD = 32 << 20, 64 << 20
+#: glibc's own starting mmap threshold, and the trim threshold Dask's nanny gives its workers.
+GLIBC_MMAP_THRESHOLD, DASK_TRIM_THRESHOLD = 128 << 10, 64 << 10
+
+
+def _glibc():
+    import ctypes
+    import platform
+
+    if sys.platform != "linux" or platform.libc_ver()[0] != "glibc":
+        return None
+    try:
+        return ctypes.CDLL(None)
+    except OSError:
+        return None
+
+
+def keep_freed_memory(keep: bool = True) -> bool:
+    """Lets this process's malloc keep the memory a case frees for the next case (`keep`), or
+    gives it back as a Dask worker does (`keep=False`). Dask's nanny starts workers with
+    MALLOC_TRIM_THRESHOLD_=65536, and setting it switches off glibc's adaptive mmap threshold
+    too: every array of a case (a signal of a second at 51.2 kHz is 400 kB) is then mapped
+    and unmapped, its pages faulted in anew, case after case, and a case's noise, features,
+    encoding and hashing took 2.5 ms in a worker against 1.5 ms in a plain process
+    (docs/benchmarks.md). What the thresholds let a worker hold on to is a few signals'
+    worth. False where this is not glibc (nothing to do)."""
+    libc = _glibc()
+    if libc is None:
+        return False
+    if keep:
+        mmap, trim = WORKER_MMAP_THRESHOLD, WORKER_TRIM_THRESHOLD
+    else:
+        mmap = GLIBC_MMAP_THRESHOLD
+        trim = int(os.environ.get("MALLOC_TRIM_THRESHOLD_", DASK_TRIM_THRESHOLD))
+    ok = libc.mallopt(M_MMAP_THRESHOLD, mmap) == 1 and libc.mallopt(M_TRIM_THRESHOLD, trim) == 1
+    if not keep:
+        libc.malloc_trim(0)
+    return ok
+
+
 class FmuPlugin(WorkerPlugin):
     """Worker plugin: unpacks the FMU into the worker's own temporary directory at setup and
-    keeps one Runner for the worker's life. Registered with `Client.register_plugin`."""
+    keeps one Runner for the worker's life, with malloc told to keep what a case frees
+    (`keep_freed_memory`; put back at teardown, so a worker of an existing cluster goes on as
+    it was). Registered with `Client.register_plugin`."""
 
     def __init__(self, fmu_bytes: bytes, fmu_sha256: str):
         self.fmu_bytes = fmu_bytes
         self.fmu_sha256 = fmu_sha256
         self.runner = None
         self.dir = None
+        self.kept_memory = False
 
     def setup(self, worker=None):
         from .fmu import extract_fmu
         from .runner import runner_for
 
+        self.kept_memory = keep_freed_memory()
         self.dir = tempfile.mkdtemp(prefix="pittedgear-worker-")
         archive = Path(self.dir) / "model.fmu"
         archive.write_bytes(self.fmu_bytes)
@@ -81,6 +131,8 @@ class FmuPlugin(WorkerPlugin):
     def teardown(self, worker=None):
         if self.runner is not None:
             self.runner.close()
+        if self.kept_memory:
+            keep_freed_memory(False)
         if self.dir:
             shutil.rmtree(self.dir, ignore_errors=True)
 
@@ -240,7 +292,6 @@ class ChunkEncoder:
 
     @classmethod
     def of(cls, array) -> "ChunkEncoder":
-        import numcodecs
         from zarr.codecs import BloscCodec, BytesCodec
 
         codecs = array.metadata.codecs
@@ -258,8 +309,6 @@ class ChunkEncoder:
                    blocksize=b.blocksize)
 
     def encode(self, x: np.ndarray) -> list[bytes]:
-        import numcodecs
-
         x = np.ascontiguousarray(x, dtype="<f8")
         if x.shape != (self.samples,):
             raise ValueError(f"{x.shape[0]} samples for an array of {self.samples}")
