@@ -457,6 +457,18 @@ def test_line_amplitudes_are_the_dft_at_each_line(n):
     assert abs(got[0] - 0.7) < 0.02  # the sine's amplitude, leaking a little off its bin
 
 
+def test_batches_shrink_to_single_cases_at_the_end():
+    from pittedgear.sweep import MAX_CASES_PER_TASK, batch_sizes
+
+    for cases, workers in [(64, 1), (64, 2), (1000, 2), (7, 4), (1, 1)]:
+        sizes = batch_sizes(cases, workers)
+        assert sum(sizes) == cases and all(1 <= s <= MAX_CASES_PER_TASK for s in sizes), (cases, workers, sizes)
+        assert sizes == sorted(sizes, reverse=True), sizes
+        assert sizes[-min(cases, workers):] == [1] * min(cases, workers), sizes
+    assert batch_sizes(64, 2)[0] == MAX_CASES_PER_TASK
+    assert batch_sizes(7, 2, cases_per_task=3) == [3, 3, 1]
+
+
 GLIBC = sys.platform == "linux" and __import__("platform").libc_ver()[0] == "glibc"
 
 

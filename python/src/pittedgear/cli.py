@@ -20,8 +20,9 @@ def main(argv=None) -> int:
                                        "(default: a local cluster of processes)")
     s.add_argument("--workers", type=int, help="processes of the local cluster (default: one per core)")
     s.add_argument("--cases-per-task", type=int,
-                   help="cases one Dask task runs (default: a few, so that short cases do not cost more in "
-                        "Dask than in the FMU; a killed worker costs the batch it was running)")
+                   help="cases one Dask task runs (default: up to 8, fewer as the sweep nears its end, so "
+                        "that short cases do not cost more in Dask than in the FMU and no worker idles at the "
+                        "end; a killed worker costs the batch it was running)")
     s.add_argument("--overwrite", action="store_true", help="replace a store that holds another sweep")
     s.add_argument("--verify", action="store_true",
                    help="on resume, re-hash every stored case's samples (default: only those whose chunk files "

@@ -6,7 +6,7 @@ reset between cases: an FMI 3.0 archive through the block runner (a block of sam
 doStep), an FMI 2.0 archive one doStep per sample, with the same samples bit for bit; no FMU
 instance crosses a process boundary, only start values go out and the signals come back
 encoded as the store's chunks.
-A Dask task is a batch of a few cases (`default_cases_per_task`): one task per short case would cost
+A Dask task is a batch of a few cases (`batch_sizes`): one task per short case would cost
 as much CPU in Dask as in the FMU. The client alone writes the store as results arrive.
 
 Store layout (xarray.open_zarr opens it): one array per recorded output, (case, time), chunked
@@ -209,14 +209,25 @@ def run_tasks(tasks: list[Task]) -> list[dict]:
 
 #: Most cases one Dask task runs. A task costs the scheduler, the worker and the client a few ms
 #: of CPU each, as much as a short case (a second at 51.2 kHz on the FMI 3.0 block path takes
-#: about 35 ms); a killed worker costs the batch it was running, which reruns.
+#: under 20 ms); a killed worker costs the batch it was running, which reruns.
 MAX_CASES_PER_TASK = 8
 
 
-def default_cases_per_task(cases: int, workers: int) -> int:
-    """Batch size for `cases` on `workers`: at least 8 tasks per worker, so that the last
-    batches still share out evenly, and at most MAX_CASES_PER_TASK cases in one."""
-    return max(1, min(MAX_CASES_PER_TASK, cases // (8 * max(1, workers))))
+def batch_sizes(cases: int, workers: int, cases_per_task: int | None = None) -> list[int]:
+    """How many cases each Dask task runs, in the order they are submitted: `cases_per_task`
+    each if given, else shrinking batches (guided self-scheduling): each a quarter of what is
+    left per worker, between 1 and MAX_CASES_PER_TASK. Long batches while much is left keep
+    Dask's cost per case low; single cases at the end leave no worker idle while another
+    finishes a long batch (with equal batches of 4, one of two workers sat idle for about
+    100 ms at the end of a 64-case sweep of 18 ms cases)."""
+    if cases_per_task:
+        return [min(cases_per_task, cases - i) for i in range(0, cases, cases_per_task)]
+    sizes, left = [], cases
+    while left:
+        size = max(1, min(MAX_CASES_PER_TASK, -(-left // (4 * max(1, workers)))))
+        sizes.append(size)
+        left -= size
+    return sizes
 
 
 # ---------------------------------------------------------------------------------------------
@@ -627,7 +638,7 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
         log=print) -> Summary:
     """Runs the sweep `spec` into the store `out` (resuming it if it holds this sweep; `verify`:
     re-hash every stored case's samples instead of trusting unchanged chunk files;
-    `cases_per_task`: the batch size of a Dask task, default `default_cases_per_task(cases, workers)`)."""
+    `cases_per_task`: the batch size of a Dask task, default shrinking batches, `batch_sizes`)."""
     sha, case_list, provenance, z1 = prepare(spec)
     feature_output = "sensor.a_y" if "sensor.a_y" in spec.outputs else spec.outputs[0]
     out = Path(out)
@@ -671,7 +682,6 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
                           outputs=tuple(spec.outputs), snr_db=c.snr_db, noise_seed=c.noise_seed,
                           feature_output=feature_output, mesh_hz=z1 * c.speed_rpm / 60,
                           shaft_hz=c.speed_rpm / 60, encoder=encoder) for c in todo]
-            per_task = cases_per_task or default_cases_per_task(len(tasks), n_workers)
             by_key = {}
 
             def submit(batch):
@@ -679,7 +689,8 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
                 by_key[key] = batch
                 return client.submit(run_tasks, batch, key=key, pure=False)
 
-            futures = as_completed([submit(tasks[i:i + per_task]) for i in range(0, len(tasks), per_task)])
+            starts = np.cumsum([0, *batch_sizes(len(tasks), n_workers, cases_per_task)])
+            futures = as_completed([submit(tasks[a:b]) for a, b in zip(starts[:-1], starts[1:])])
             cpu0 = time.process_time()
             bar = tqdm(total=len(tasks), unit="case", disable=not progress, file=sys.stderr,
                        desc=f"sweep ({n_workers} workers)", smoothing=0.1)
