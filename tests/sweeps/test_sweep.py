@@ -457,6 +457,28 @@ def test_line_amplitudes_are_the_dft_at_each_line(n):
     assert abs(got[0] - 0.7) < 0.02  # the sine's amplitude, leaking a little off its bin
 
 
+@pytest.mark.parametrize("rpm", [1500, 1800, 2100, 2400, 1777])
+def test_lines_of_whole_revolutions_are_the_full_ffts_bins(rpm):
+    """A gear's lines on a record of whole revolutions are every R-th bin (R revolutions), read
+    from the FFT of the record folded onto itself: they equal the full FFT's bins. 1777 rpm is
+    no whole number of revolutions in a second: the lines are off the bins, taken as DFTs."""
+    fs, n = 51200.0, 51200
+    f1 = rpm / 60
+    j = np.arange(n)
+    x = (np.sin(2 * np.pi * 18 * f1 * j / fs) + 0.1 * np.sin(2 * np.pi * 17 * f1 * j / fs)
+         + 1e-2 * np.random.default_rng(5).standard_normal(n))
+    f = features(x, fs, 18 * f1, f1)
+    hz = np.concatenate([f["sideband_hz"], 18 * f1 * np.arange(1, f["mesh_harmonic"].size + 1)])
+    d = x - x.mean()
+    if (n * f1 / fs).is_integer():
+        full = 2 * np.abs(np.fft.rfft(d))[np.round(hz * n / fs).astype(int)] / n
+    else:
+        full = np.array([2 * np.abs(np.dot(d, np.exp(-2j * np.pi * h * j / fs))) / n for h in hz])
+    np.testing.assert_allclose(np.concatenate([f["sideband"], f["mesh_harmonic"]]), full, rtol=1e-9, atol=1e-13)
+    assert f["rms"] == pytest.approx(np.std(x), rel=1e-12)
+    assert f["kurtosis"] == pytest.approx(np.mean(d**4) / np.mean(d**2) ** 2, rel=1e-12)
+
+
 def test_batches_shrink_to_single_cases_at_the_end():
     from pittedgear.sweep import MAX_CASES_PER_TASK, batch_sizes
 

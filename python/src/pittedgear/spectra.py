@@ -4,6 +4,8 @@ kurtosis."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 #: Sidebands kept per mesh harmonic: n·f_m + k·f1 for n in HARMONICS, k in ORDERS.
@@ -74,15 +76,30 @@ def line_amplitudes(x: np.ndarray, fs: float, hz: np.ndarray) -> np.ndarray:
 def _centred_line_amplitudes(x: np.ndarray, fs: float, hz) -> np.ndarray:
     n = len(x)
     hz = np.asarray(hz, dtype=float)
-    spectrum = np.fft.rfft(x)
     bins = hz * n / fs
     on_bin = np.abs(bins - np.round(bins)) < 1e-9
     out = np.empty(len(hz))
-    out[on_bin] = 2.0 * np.abs(spectrum[np.round(bins[on_bin]).astype(int)]) / n
+    k = np.round(bins[on_bin]).astype(np.int64)
+    out[on_bin] = 2.0 * np.abs(_dft_at_bins(x, k)) / n
     off_bin = np.flatnonzero(~on_bin)
     if len(off_bin):
         out[off_bin] = 2.0 * np.abs(_dft_at(x, hz[off_bin] / fs)) / n
     return out
+
+
+def _dft_at_bins(x: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """X[k] = Σ_j x_j e^{-2πi k j/n} for the integer bins `k`. When they are all multiples of
+    g (g dividing n), only every g-th bin is needed, and X[gm] is the DFT of length n/g of x
+    folded onto itself g times (its g segments of n/g samples summed). A gear's lines
+    n·f_m + k·f1 are multiples of f1, so on a record of R whole revolutions they are multiples
+    of bin R: for a second at 1500 rpm the FFT is of 2048 samples instead of 51 200, the most
+    of what the features cost."""
+    n = len(x)
+    if len(k) == 0:
+        return np.empty(0, dtype=complex)
+    g = int(np.gcd.reduce(np.append(k, n)))
+    folded = x.reshape(g, n // g).sum(axis=0) if g > 1 else x
+    return np.fft.rfft(folded)[k // g]
 
 
 def _dft_at(x: np.ndarray, cycles_per_sample: np.ndarray) -> np.ndarray:
@@ -104,13 +121,17 @@ def _dft_at(x: np.ndarray, cycles_per_sample: np.ndarray) -> np.ndarray:
 def kurtosis(x: np.ndarray) -> float:
     """Pearson's kurtosis E[(x-μ)^4]/σ^4 (3 for a Gaussian signal)."""
     x = np.asarray(x, dtype=float)
-    return _centred_kurtosis(np.square(x - x.mean()))
+    return _moments_of_centred(x - x.mean())[1]
 
 
-def _centred_kurtosis(d2: np.ndarray) -> float:
-    # (d²)² rather than d**4: numpy's power is twice the cost of a product.
-    m2 = np.mean(d2)
-    return float(np.mean(d2 * d2) / (m2 * m2)) if m2 > 0 else float("nan")
+def _moments_of_centred(d: np.ndarray) -> tuple[float, float]:
+    """RMS and kurtosis of the centred record `d`, which is overwritten (squared in place
+    twice, (d²)² rather than d**4: numpy's power is twice the cost of a product, and a
+    temporary of the record's length costs as much as the product)."""
+    np.square(d, out=d)
+    m2 = float(np.mean(d))
+    np.square(d, out=d)
+    return math.sqrt(m2), (float(np.mean(d)) / (m2 * m2) if m2 > 0 else float("nan"))
 
 
 def features(x: np.ndarray, fs: float, mesh_hz: float, shaft_hz: float) -> dict:
@@ -121,14 +142,14 @@ def features(x: np.ndarray, fs: float, mesh_hz: float, shaft_hz: float) -> dict:
     mesh = np.arange(1, MESH_LINES + 1) * mesh_hz
     x = np.asarray(x, dtype=float)
     d = x - x.mean()
-    d2 = np.square(d)
     amps = _centred_line_amplitudes(d, fs, np.concatenate([side_hz, mesh]))
+    rms, kurt = _moments_of_centred(d)
     return {
         "sideband": amps[: len(lines)],
         "sideband_hz": side_hz,
         "mesh_harmonic": amps[len(lines) :],
-        "rms": float(np.sqrt(np.mean(d2))),
-        "kurtosis": _centred_kurtosis(d2),
+        "rms": rms,
+        "kurtosis": kurt,
     }
 
 
