@@ -142,7 +142,7 @@ def test_the_fmi3_archive_stores_the_same_samples_in_blocks(block_store, local_s
     ref = xr.open_zarr(local_store[1])
     assert ref.attrs["fmi_version"] == "2.0" and ref.attrs["runner"] == "per sample"
     for name in ("sensor.a_y", "mesh.force", "sideband", "mesh_harmonic", "rms", "kurtosis", "noise_seed",
-                 "signal_sha256"):
+                 "chunk_sha256"):
         assert np.array_equal(ds[name].values, ref[name].values), name
     # the same records, but another FMU file: other content hashes
     assert not set(ds.case_hash.values) & set(ref.case_hash.values)
@@ -348,7 +348,7 @@ def test_a_failing_case_is_recorded_and_the_sweep_goes_on(archive, per_task, fmu
 
 def test_resume_reads_no_samples_of_unchanged_cases(local_store, tmp_path, monkeypatch):
     """A resume stats the chunk files of each stored case (O(cases) metadata) and hashes the
-    samples only of a case whose files changed since they were written; a copied store is
+    chunk files only of a case whose files changed since they were written; a copied store is
     hashed once, then trusted again; --verify hashes everything."""
     import shutil
 
@@ -362,8 +362,8 @@ def test_resume_reads_no_samples_of_unchanged_cases(local_store, tmp_path, monke
     spec = load(spec_path)
     _, case_list, _, _ = prepare(spec)
     hashed = []
-    real_digest = sweep_module.signal_digest
-    monkeypatch.setattr(sweep_module, "signal_digest", lambda s: hashed.append(1) or real_digest(s))
+    real_digest = sweep_module.chunk_digest
+    monkeypatch.setattr(sweep_module, "chunk_digest", lambda parts: hashed.append(1) or real_digest(parts))
 
     def resume(**kw):
         hashed.clear()

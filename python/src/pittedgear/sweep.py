@@ -42,8 +42,8 @@ from .spec import Case, Spec, SpecError, cases, check_against_fmu
 
 PENDING, DONE, FAILED = 0, 1, 2
 #: 2: per-case `chunk_stat`, the fingerprints of the stored signal chunks that let a resume skip
-#: re-reading them.
-STORE_FORMAT = 2
+#: re-reading them. 3: `chunk_sha256`, the hash of the chunk files' bytes (2 hashed the samples).
+STORE_FORMAT = 3
 PLUGIN = "pittedgear-fmu"
 PACKAGES = ("pittedgear", "fmpy", "numpy", "dask", "distributed", "zarr", "xarray")
 
@@ -183,12 +183,12 @@ def record_case(task: Task, runner) -> dict:
                    for k, (name, x) in enumerate(signals.items())}
         feats = features(signals[task.feature_output], task.sample_rate, task.mesh_hz, task.shaft_hz)
         chunks = {name: task.encoder.encode(x) for name, x in signals.items()}
-        digest = signal_digest(signals)
+        digest = chunk_digest(c for parts in chunks.values() for c in parts)
         error = ""
     except Exception as e:  # recorded with the case; the sweep goes on
         chunks, digest, feats, seconds, error = None, "", None, math.nan, f"{type(e).__name__}: {e}"
     t2 = time.perf_counter()
-    return {"index": task.index, "hash": task.hash, "chunks": chunks, "signal_sha256": digest, "features": feats,
+    return {"index": task.index, "hash": task.hash, "chunks": chunks, "chunk_sha256": digest, "features": feats,
             "seconds": seconds, "task_seconds": t2 - t0, "post_seconds": t2 - t1 if not error else 0.0,
             "error": error}
 
@@ -262,11 +262,14 @@ def package_versions() -> dict:
     return out
 
 
-def signal_digest(signals: dict[str, np.ndarray]) -> str:
-    """sha256 of the case's stored samples (float64, little-endian), in output order."""
+def chunk_digest(parts) -> str:
+    """sha256 of a case's chunk files, their bytes in output and chunk order. Hashing what the
+    files hold, not the decoded samples, is the cheaper of the two (the compressed bytes are
+    about half the samples) and a resume checks them without decoding; equal bytes decode to
+    equal samples."""
     h = hashlib.sha256()
-    for x in signals.values():
-        h.update(np.ascontiguousarray(x, dtype="<f8").tobytes())
+    for data in parts:
+        h.update(data)
     return h.hexdigest()
 
 
@@ -381,7 +384,7 @@ def _create(out: Path, spec: Spec, case_list: list[Case], provenance: dict, feat
                 "kurtosis": (np.float64, math.nan)}
     for name, (dtype, fill) in per_case.items():
         arr(name, shape=(n,), dtype=dtype, dims=["case"], fill=fill, chunks=(n,), attrs={"coordinates": coords})
-    for name in ("error", "worker", "signal_sha256", "chunk_stat"):
+    for name in ("error", "worker", "chunk_sha256", "chunk_stat"):
         arr(name, np.full(n, "", dtype=object), dims=["case"], dtype=str, attrs={"coordinates": coords})
     arr("sideband", shape=(n, len(lines)), dtype=np.float64, dims=["case", "line"], fill=math.nan,
         chunks=(n, len(lines)), attrs={"coordinates": coords, "units": "m/s2"})
@@ -425,9 +428,9 @@ def chunk_fingerprint(files: list[Path]) -> str:
 
 def _open_for_resume(out: Path, case_list: list[Case], spec: Spec, *, verify: bool = False):
     """Opens the store of this sweep and says which cases are done. A case counts as done when
-    its samples hash to its stored `signal_sha256`: taken as given where the fingerprint of its
-    chunk files is the one taken when they were written (a stat per file, no sample read),
-    re-hashed from the samples otherwise (or everywhere with `verify`), and its fingerprint
+    its chunk files hash to its stored `chunk_sha256`: taken as given where the fingerprint of
+    those files is the one taken when they were written (a stat per file, no byte read),
+    re-hashed from the files otherwise (or everywhere with `verify`), and its fingerprint
     renewed when they still match (a copied store is re-hashed once)."""
     import zarr
 
@@ -446,20 +449,21 @@ def _open_for_resume(out: Path, case_list: list[Case], spec: Spec, *, verify: bo
     if stored.shape != mine.shape or not np.array_equal(stored, mine):
         raise StoreMismatch(f"{out} holds another sweep (its cases' content hashes differ from this spec's); "
                             "choose another --out or pass --overwrite")
-    digests = root["signal_sha256"][...]
+    digests = root["chunk_sha256"][...]
     stats = root["chunk_stat"][...]
     done = np.zeros(len(case_list), dtype=bool)
     renewed = False
-    arrays = {o: root[o] for o in spec.outputs}
-    signal_arrays = list(arrays.values())
+    signal_arrays = [root[o] for o in spec.outputs]
     for i in np.flatnonzero(status == DONE):
         files = chunk_files(root, signal_arrays, i)
         now = chunk_fingerprint(files)
         if now and now == stats[i] and not verify:
             done[i] = True
             continue
-        signals = {o: a[i, :] for o, a in arrays.items()}
-        done[i] = signal_digest(signals) == digests[i]
+        try:
+            done[i] = chunk_digest(f.read_bytes() for f in files) == digests[i]
+        except OSError:  # a chunk file is missing
+            continue
         if done[i] and now != stats[i]:
             stats[i] = now
             renewed = True
@@ -479,7 +483,7 @@ def write_file(path: Path, data: bytes) -> None:
 
 #: The per-case arrays besides the signals; `status` goes last in every flush.
 PER_CASE = ("error", "worker", "seconds", "rms", "kurtosis", "sideband", "sideband_hz", "mesh_harmonic",
-            "signal_sha256", "chunk_stat", "status")
+            "chunk_sha256", "chunk_stat", "status")
 #: Longest time a finished case's per-case values wait in memory before they are flushed, s.
 FLUSH_SECONDS = 2.0
 
@@ -524,7 +528,7 @@ class StoreWriter:
                 m[name][i] = f[name]
             m["seconds"][i] = result["seconds"]
             m["error"][i] = ""
-            m["signal_sha256"][i] = result["signal_sha256"]
+            m["chunk_sha256"][i] = result["chunk_sha256"]
             m["chunk_stat"][i] = chunk_fingerprint(files)
             m["status"][i] = DONE
         self.dirty = True
