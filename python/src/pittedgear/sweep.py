@@ -475,9 +475,12 @@ def _open_for_resume(out: Path, case_list: list[Case], spec: Spec, *, verify: bo
 def write_file(path: Path, data: bytes) -> None:
     """Writes one chunk file in full, as zarr's local store does: through a temporary file
     renamed over the old one, so that a reader never sees half a chunk."""
-    path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.partial")
-    tmp.write_bytes(data)
+    try:
+        tmp.write_bytes(data)
+    except FileNotFoundError:  # a case's first chunk: its directory is made once, not per file
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp.write_bytes(data)
     os.replace(tmp, path)
 
 
