@@ -223,12 +223,13 @@ def test_resume_skips_by_content_hash(local_store, tmp_path):
 class DaskCluster:
     """`dask scheduler` and two `dask worker` processes on 127.0.0.1, started and stopped here."""
 
-    def __init__(self, tmp: Path):
+    def __init__(self, tmp: Path, scheduler_env: dict | None = None):
         self.file = tmp / "scheduler.json"
         env = dict(os.environ, DASK_DISTRIBUTED__WORKER__DAEMON="False")
         self.scheduler = subprocess.Popen([BIN / "dask", "scheduler", "--host", "127.0.0.1", "--port", "0",
                                            "--no-dashboard", "--scheduler-file", self.file],
-                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                          env={**env, **(scheduler_env or {})})
         deadline = time.monotonic() + 60
         while not self.file.is_file() or not self.file.read_text().strip():
             assert self.scheduler.poll() is None and time.monotonic() < deadline, "dask scheduler did not start"
@@ -288,6 +289,27 @@ def test_scheduler_gives_the_same_store(local_store, cluster, direct, tmp_path):
 
 def test_a_killed_worker_costs_only_its_batch(cluster, direct, fmu_file, tmp_path):
     """Two cases per task: the batch the killed worker was running reruns on the other."""
+    out = kill_a_worker_mid_sweep(cluster, direct, fmu_file, tmp_path)
+    assert "run again one at a time" not in out, out  # Dask reran the batch itself
+
+
+def test_a_batch_whose_worker_dies_is_rerun_one_case_at_a_time(direct, fmu_file, tmp_path):
+    """A scheduler that gives up on a task at its worker's first death (allowed-failures = 0)
+    hands the sweep a KilledWorker for the batch the worker was running: the sweep reruns its
+    cases one by one (so that a case that kills its worker every time fails alone), and the
+    dataset ends complete."""
+    c = DaskCluster(tmp_path, scheduler_env={"DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES": "0"})
+    try:
+        out = kill_a_worker_mid_sweep(c, direct, fmu_file, tmp_path)
+    finally:
+        c.stop()
+    assert "a batch of 2 cases failed (KilledWorker" in out and "run again one at a time" in out, out
+
+
+def kill_a_worker_mid_sweep(cluster, direct, fmu_file, tmp_path) -> str:
+    """Runs the LONG sweep on `cluster`, two cases per task, and kills a worker once a case is
+    stored; checks that the sweep still stores every case as a direct run gives it and that
+    the nanny replaces the worker. Returns what the command printed."""
     spec = write_spec(tmp_path / "long.toml", LONG, fmu_file)
     store = tmp_path / "killed.zarr"
     before = cluster.worker_processes()
@@ -319,6 +341,7 @@ def test_a_killed_worker_costs_only_its_batch(cluster, direct, fmu_file, tmp_pat
     while len(cluster.worker_processes()) < 2 and time.monotonic() < deadline:
         time.sleep(0.2)
     assert len(cluster.worker_processes()) == 2
+    return out + err
 
 
 @pytest.mark.parametrize("archive, per_task", [("fmi2", 1), ("fmi3", 1), ("fmi3", 3)])

@@ -708,6 +708,8 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
                 except Exception as e:  # the batch killed its worker every time it was tried
                     fut.release()
                     if len(batch) > 1:  # one case at a time, so that only the culprit fails
+                        bar.write(f"a batch of {len(batch)} cases failed ({type(e).__name__}: {e}); "
+                                  "its cases run again one at a time")
                         for t in batch:
                             futures.add(submit([t]))
                         continue
