@@ -6,6 +6,11 @@ store takes (trusting unchanged chunk files, and with --verify re-hashing every 
 
     PY="$(bash scripts/venv.sh)"
     "$PY" examples/sweeps/benchmark.py [--repeats 3] [--cases 64] [--duration 1.0] [--paths fmi2,fmi3]
+                                       [--cluster local|existing]
+
+`--cluster existing` runs each sweep with `--scheduler` on a `dask scheduler` with one or two
+`dask worker` processes that the benchmark starts on 127.0.0.1 beforehand and stops at the end:
+a cluster that outlives its sweeps, whose start-up is only the FMU sent to its workers.
 
 Overhead per case = (workers x the running time - sum of the cases' simulation times) / cases,
 the running time being the wall time from the workers holding the FMU to the last case written:
@@ -25,9 +30,12 @@ something only on an otherwise idle machine."""
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import shutil
 import statistics
+import subprocess
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -37,12 +45,48 @@ import numpy as np
 ARCHIVES = {"fmi2": "PittedGearPair.fmu", "fmi3": "PittedGearPair-fmi3.fmu"}
 
 
+class ExistingCluster:
+    """`dask scheduler` and `workers` single-threaded `dask worker` processes on 127.0.0.1."""
+
+    def __init__(self, workers: int, tmp: Path):
+        from distributed import Client
+
+        bin_dir = Path(sys.executable).parent
+        file = tmp / f"scheduler-{workers}.json"
+        quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+        self.procs = [subprocess.Popen([bin_dir / "dask", "scheduler", "--host", "127.0.0.1", "--port", "0",
+                                        "--no-dashboard", "--scheduler-file", file], **quiet)]
+        deadline = time.monotonic() + 60
+        while not file.is_file() or not file.read_text().strip():
+            if self.procs[0].poll() is not None or time.monotonic() > deadline:
+                self.stop()
+                raise SystemExit("dask scheduler did not start")
+            time.sleep(0.05)
+        self.address = json.loads(file.read_text())["address"]
+        self.procs += [subprocess.Popen([bin_dir / "dask", "worker", self.address, "--host", "127.0.0.1",
+                                         "--nworkers", "1", "--nthreads", "1", "--no-dashboard"], **quiet)
+                       for _ in range(workers)]
+        with Client(self.address, timeout="60s") as c:
+            c.wait_for_workers(workers, timeout=120)
+
+    def stop(self):
+        for q in self.procs:
+            q.terminate()
+        for q in self.procs:
+            try:
+                q.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                q.kill()
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--cases", type=int, default=64, help="a multiple of 4 (levels) x 4 (speeds)")
     p.add_argument("--duration", type=float, default=1.0)
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--paths", default="fmi2,fmi3", help="which archives: fmi2, fmi3 or both")
+    p.add_argument("--cluster", choices=("local", "existing"), default="local",
+                   help="a local cluster started by each sweep (the default), or an existing one started here")
     p.add_argument("--fmu-dir", type=Path, default=Path(__file__).resolve().parents[2] / "target" / "fmu",
                    help="where PittedGearPair.fmu and PittedGearPair-fmi3.fmu are")
     args = p.parse_args(argv)
@@ -69,47 +113,55 @@ def main(argv=None) -> int:
             f"speed_rpm = [1500, 1800, 2100, 2400]\ntorque = [{torques}]\n")
         specs[path] = load(tmp / f"{path}.toml")
     rows = {(path, w): [] for path in paths for w in (1, 2)}
-    for r in range(args.repeats):
-        for path in paths:
-            for workers in (1, 2):
-                store = tmp / f"{path}-w{workers}.zarr"
-                load_before = os.getloadavg()[0]
-                t = time.perf_counter()
-                s = run(specs[path], store, workers=workers, overwrite=True, progress=False, log=lambda m: None)
-                wall = time.perf_counter() - t
-                load_after = os.getloadavg()[0]
-                assert s.done == args.cases and not s.failed, s
-                t = time.perf_counter()
-                again = run(specs[path], store, workers=workers, progress=False, log=lambda m: None)
-                resume = time.perf_counter() - t
-                assert again.skipped == args.cases, again
-                t = time.perf_counter()
-                again = run(specs[path], store, workers=workers, progress=False, verify=True, log=lambda m: None)
-                verify = time.perf_counter() - t
-                assert again.skipped == args.cases, again
-                sim = xr.open_zarr(store).seconds.values
-                running = s.seconds - s.startup_seconds - s.teardown_seconds
-                overhead = (workers * running - sim.sum()) / args.cases
-                x = {"wall": wall, "running": running, "startup": s.startup_seconds, "teardown": s.teardown_seconds,
-                     "case": float(np.median(sim)), "overhead": overhead,
-                     "post": s.post_seconds / args.cases,
-                     "task": (s.task_seconds - s.simulation_seconds - s.post_seconds) / args.cases,
-                     "write": s.write_seconds / args.cases, "client_cpu": s.client_cpu_seconds / args.cases,
-                     "resume": resume, "verify": verify,
-                     "load": (load_before, load_after)}
-                x["rest"] = x["overhead"] - x["post"] - x["task"] - x["write"]
-                rows[path, workers].append(x)
-                print(f"repeat {r + 1}, {path}, {workers} worker(s): {wall:.2f} s ({x['startup']:.2f} s start-up, "
-                      f"{x['teardown']:.2f} s teardown), "
-                      f"median case {x['case'] * 1000:.1f} ms, overhead {x['overhead'] * 1000:.1f} ms/case "
-                      f"({x['overhead'] / x['case']:.1%}), resume {resume:.2f} s (--verify {verify:.2f} s), "
-                      f"load {load_before:.2f} -> {load_after:.2f}", flush=True)
+    clusters = {}
+    try:
+        if args.cluster == "existing":
+            clusters = {w: ExistingCluster(w, tmp) for w in (1, 2)}
+        where = {w: {"scheduler": clusters[w].address} if clusters else {"workers": w} for w in (1, 2)}
+        for r in range(args.repeats):
+            for path in paths:
+                for workers in (1, 2):
+                    store = tmp / f"{path}-w{workers}.zarr"
+                    load_before = os.getloadavg()[0]
+                    t = time.perf_counter()
+                    s = run(specs[path], store, overwrite=True, progress=False, log=lambda m: None, **where[workers])
+                    wall = time.perf_counter() - t
+                    load_after = os.getloadavg()[0]
+                    assert s.done == args.cases and not s.failed and s.workers == workers, s
+                    t = time.perf_counter()
+                    again = run(specs[path], store, progress=False, log=lambda m: None, **where[workers])
+                    resume = time.perf_counter() - t
+                    assert again.skipped == args.cases, again
+                    t = time.perf_counter()
+                    again = run(specs[path], store, progress=False, verify=True, log=lambda m: None, **where[workers])
+                    verify = time.perf_counter() - t
+                    assert again.skipped == args.cases, again
+                    sim = xr.open_zarr(store).seconds.values
+                    running = s.seconds - s.startup_seconds - s.teardown_seconds
+                    overhead = (workers * running - sim.sum()) / args.cases
+                    x = {"wall": wall, "running": running, "startup": s.startup_seconds, "teardown": s.teardown_seconds,
+                         "case": float(np.median(sim)), "overhead": overhead,
+                         "post": s.post_seconds / args.cases,
+                         "task": (s.task_seconds - s.simulation_seconds - s.post_seconds) / args.cases,
+                         "write": s.write_seconds / args.cases, "client_cpu": s.client_cpu_seconds / args.cases,
+                         "resume": resume, "verify": verify,
+                         "load": (load_before, load_after)}
+                    x["rest"] = x["overhead"] - x["post"] - x["task"] - x["write"]
+                    rows[path, workers].append(x)
+                    print(f"repeat {r + 1}, {path}, {workers} worker(s): {wall:.2f} s ({x['startup']:.2f} s start-up, "
+                          f"{x['teardown']:.2f} s teardown), "
+                          f"median case {x['case'] * 1000:.1f} ms, overhead {x['overhead'] * 1000:.1f} ms/case "
+                          f"({x['overhead'] / x['case']:.1%}), resume {resume:.2f} s (--verify {verify:.2f} s), "
+                          f"load {load_before:.2f} -> {load_after:.2f}", flush=True)
+    finally:
+        for c in clusters.values():
+            c.stop()
 
     def med(path, w, k):
         return statistics.median(x[k] for x in rows[path, w])
 
     loads = [v for xs in rows.values() for x in xs for v in x["load"]]
-    print(f"\n{args.cases} cases x {args.duration:g} s at 51.2 kHz, medians of {args.repeats} "
+    print(f"\n{args.cases} cases x {args.duration:g} s at 51.2 kHz, {args.cluster} cluster, medians of {args.repeats} "
           f"(os.cpu_count() = {os.cpu_count()}; 1-minute load average {min(loads):.1f} to {max(loads):.1f}, "
           f"median {statistics.median(loads):.1f}):")
     for path in paths:
