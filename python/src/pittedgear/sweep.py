@@ -63,8 +63,8 @@ from distributed.diagnostics.plugin import WorkerPlugin  # noqa: E402
 #: the largest mmap threshold glibc takes on 64-bit systems (a 10 s record at 51.2 kHz is 4 MB).
 M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3
 WORKER_MMAP_THRESHOLD, WORKER_TRIM_THRESHOLD = 32 << 20, 64 << 20
-#: glibc's own starting mmap threshold, and the trim threshold Dask's nanny gives its workers.
-GLIBC_MMAP_THRESHOLD, DASK_TRIM_THRESHOLD = 128 << 10, 64 << 10
+#: glibc's own starting mmap and trim thresholds.
+GLIBC_MMAP_THRESHOLD, GLIBC_TRIM_THRESHOLD = 128 << 10, 128 << 10
 
 
 def _glibc():
@@ -81,7 +81,8 @@ def _glibc():
 
 def keep_freed_memory(keep: bool = True) -> bool:
     """Lets this process's malloc keep the memory a case frees for the next case (`keep`), or
-    gives it back as a Dask worker does (`keep=False`). Dask's nanny starts workers with
+    puts its thresholds back (`keep=False`: the trim threshold of the process's environment,
+    which is how Dask starts a worker, else glibc's). Dask's nanny starts workers with
     MALLOC_TRIM_THRESHOLD_=65536, and setting it switches off glibc's adaptive mmap threshold
     too: every array of a case (a signal of a second at 51.2 kHz is 400 kB) is then mapped
     and unmapped, its pages faulted in anew, case after case, and a case's noise, features,
@@ -95,7 +96,10 @@ def keep_freed_memory(keep: bool = True) -> bool:
         mmap, trim = WORKER_MMAP_THRESHOLD, WORKER_TRIM_THRESHOLD
     else:
         mmap = GLIBC_MMAP_THRESHOLD
-        trim = int(os.environ.get("MALLOC_TRIM_THRESHOLD_", DASK_TRIM_THRESHOLD))
+        try:
+            trim = int(os.environ.get("MALLOC_TRIM_THRESHOLD_", GLIBC_TRIM_THRESHOLD))
+        except ValueError:  # glibc ignores a value it cannot read
+            trim = GLIBC_TRIM_THRESHOLD
     ok = libc.mallopt(M_MMAP_THRESHOLD, mmap) == 1 and libc.mallopt(M_TRIM_THRESHOLD, trim) == 1
     if not keep:
         libc.malloc_trim(0)
