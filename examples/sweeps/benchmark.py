@@ -15,8 +15,8 @@ a cluster that outlives its sweeps, whose start-up is only the FMU sent to its w
 Overhead per case = (workers x the running time - sum of the cases' simulation times) / cases,
 the running time being the wall time from the workers holding the FMU to the last case written:
 everything but the FMU's initialization and stepping, as a share of the median case's
-simulation time. It is split into what the numbers can tell apart: in the workers, noise and
-features (`post`) and the rest of the task outside the FMU calls (`task`: reset, argument
+simulation time. It is split into what the numbers can tell apart: in the workers, noise,
+features, encoding and hashing (`post`) and the rest of the task outside the FMU calls (`task`: reset, argument
 conversion); in the client, writing the store (`write`, on the two cores the workers use); the
 remainder is scheduling, moving the samples, the client's other work and workers idle at the
 end. The client's CPU time per case (its process, which also runs the local cluster's
@@ -30,12 +30,9 @@ something only on an otherwise idle machine."""
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import shutil
 import statistics
-import subprocess
-import sys
 import tempfile
 import time
 from pathlib import Path
@@ -43,40 +40,6 @@ from pathlib import Path
 import numpy as np
 
 ARCHIVES = {"fmi2": "PittedGearPair.fmu", "fmi3": "PittedGearPair-fmi3.fmu"}
-
-
-class ExistingCluster:
-    """`dask scheduler` and `workers` single-threaded `dask worker` processes on 127.0.0.1."""
-
-    def __init__(self, workers: int, tmp: Path):
-        from distributed import Client
-
-        bin_dir = Path(sys.executable).parent
-        file = tmp / f"scheduler-{workers}.json"
-        quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
-        self.procs = [subprocess.Popen([bin_dir / "dask", "scheduler", "--host", "127.0.0.1", "--port", "0",
-                                        "--no-dashboard", "--scheduler-file", file], **quiet)]
-        deadline = time.monotonic() + 60
-        while not file.is_file() or not file.read_text().strip():
-            if self.procs[0].poll() is not None or time.monotonic() > deadline:
-                self.stop()
-                raise SystemExit("dask scheduler did not start")
-            time.sleep(0.05)
-        self.address = json.loads(file.read_text())["address"]
-        self.procs += [subprocess.Popen([bin_dir / "dask", "worker", self.address, "--host", "127.0.0.1",
-                                         "--nworkers", "1", "--nthreads", "1", "--no-dashboard"], **quiet)
-                       for _ in range(workers)]
-        with Client(self.address, timeout="60s") as c:
-            c.wait_for_workers(workers, timeout=120)
-
-    def stop(self):
-        for q in self.procs:
-            q.terminate()
-        for q in self.procs:
-            try:
-                q.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                q.kill()
 
 
 def main(argv=None) -> int:
@@ -97,6 +60,7 @@ def main(argv=None) -> int:
         raise SystemExit(f"--paths: a comma-separated list of {', '.join(ARCHIVES)}")
 
     import xarray as xr
+    from pittedgear.process_cluster import ProcessCluster
     from pittedgear.spec import load
     from pittedgear.sweep import run
 
@@ -116,7 +80,9 @@ def main(argv=None) -> int:
     clusters = {}
     try:
         if args.cluster == "existing":
-            clusters = {w: ExistingCluster(w, tmp) for w in (1, 2)}
+            for w in (1, 2):
+                (tmp / f"cluster-{w}").mkdir()
+                clusters[w] = ProcessCluster(w, tmp / f"cluster-{w}")
         where = {w: {"scheduler": clusters[w].address} if clusters else {"workers": w} for w in (1, 2)}
         for r in range(args.repeats):
             for path in paths:

@@ -7,25 +7,23 @@ worker killed mid-sweep; cases that fail in the FMU; bad specs refused before an
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import re
-import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
-import psutil
 import pytest
 import xarray as xr
 import zarr
 from pittedgear import PITTING_LEVELS
 from pittedgear.runner import Record
+from pittedgear.process_cluster import ProcessCluster
 from pittedgear.spectra import add_noise, features, line_amplitudes
-from pittedgear.sweep import ChunkEncoder, signal_codec, write_file
+from pittedgear.sweep import ChunkEncoder, _glibc, signal_codec, write_file
 
 CUSTOM = "1.9, 10, 0.3, 0.2, 0.4; 2.3, 4, 0.2, 0.2, 0.3"
 SMALL = """\
@@ -57,7 +55,6 @@ outputs = ["sensor.a_y"]
 level = ["healthy", "slight", "moderate", "severe"]
 speed_rpm = [1800, 2400]
 """
-BIN = Path(sys.executable).parent
 
 
 def write_spec(path: Path, template: str, fmu: Path) -> Path:
@@ -220,53 +217,11 @@ def test_resume_skips_by_content_hash(local_store, tmp_path):
     assert np.array_equal(zarr.open_group(str(store))["sensor.a_y"][3, :], good)
 
 
-class DaskCluster:
-    """`dask scheduler` and two `dask worker` processes on 127.0.0.1, started and stopped here."""
-
-    def __init__(self, tmp: Path, scheduler_env: dict | None = None):
-        self.file = tmp / "scheduler.json"
-        env = dict(os.environ, DASK_DISTRIBUTED__WORKER__DAEMON="False")
-        self.scheduler = subprocess.Popen([BIN / "dask", "scheduler", "--host", "127.0.0.1", "--port", "0",
-                                           "--no-dashboard", "--scheduler-file", self.file],
-                                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                                          env={**env, **(scheduler_env or {})})
-        deadline = time.monotonic() + 60
-        while not self.file.is_file() or not self.file.read_text().strip():
-            assert self.scheduler.poll() is None and time.monotonic() < deadline, "dask scheduler did not start"
-            time.sleep(0.1)
-        self.address = json.loads(self.file.read_text())["address"]
-        assert self.address.startswith("tcp://127.0.0.1:")
-        self.workers = [subprocess.Popen([BIN / "dask", "worker", self.address, "--host", "127.0.0.1",
-                                          "--nworkers", "1", "--nthreads", "1", "--no-dashboard"],
-                                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
-                        for _ in range(2)]
-        from distributed import Client
-
-        with Client(self.address, timeout="60s") as c:
-            c.wait_for_workers(2, timeout=120)
-
-    def worker_processes(self) -> list[psutil.Process]:
-        """The worker processes the two nannies run (what a crash takes down)."""
-        # (each nanny also runs multiprocessing's resource tracker, which is not a worker)
-        return [p for w in self.workers for p in psutil.Process(w.pid).children()
-                if "spawn_main" in " ".join(p.cmdline())]
-
-    def stop(self):
-        for p in [*self.workers, self.scheduler]:
-            p.send_signal(signal.SIGTERM)
-        for p in [*self.workers, self.scheduler]:
-            try:
-                p.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                p.kill()
-                p.wait()
-
-
 @pytest.fixture(scope="module")
 def cluster(tmp_path_factory):
-    c = DaskCluster(tmp_path_factory.mktemp("dask"))
-    yield c
-    c.stop()
+    with ProcessCluster(2, tmp_path_factory.mktemp("dask")) as c:
+        assert c.address.startswith("tcp://127.0.0.1:"), c.address
+        yield c
 
 
 def test_scheduler_gives_the_same_store(local_store, cluster, direct, tmp_path):
@@ -298,11 +253,8 @@ def test_a_batch_whose_worker_dies_is_rerun_one_case_at_a_time(direct, fmu_file,
     hands the sweep a KilledWorker for the batch the worker was running: the sweep reruns its
     cases one by one (so that a case that kills its worker every time fails alone), and the
     dataset ends complete."""
-    c = DaskCluster(tmp_path, scheduler_env={"DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES": "0"})
-    try:
+    with ProcessCluster(2, tmp_path, scheduler_env={"DASK_DISTRIBUTED__SCHEDULER__ALLOWED_FAILURES": "0"}) as c:
         out = kill_a_worker_mid_sweep(c, direct, fmu_file, tmp_path)
-    finally:
-        c.stop()
     assert "a batch of 2 cases failed (KilledWorker" in out and "run again one at a time" in out, out
 
 
@@ -514,10 +466,7 @@ def test_batches_shrink_to_single_cases_at_the_end():
     assert batch_sizes(7, 2, cases_per_task=3) == [3, 3, 1]
 
 
-GLIBC = sys.platform == "linux" and __import__("platform").libc_ver()[0] == "glibc"
-
-
-@pytest.mark.skipif(not GLIBC, reason="glibc's malloc thresholds")
+@pytest.mark.skipif(_glibc() is None, reason="glibc's malloc thresholds")
 def test_a_worker_keeps_the_memory_a_case_frees():
     """Under the trim threshold Dask's nanny sets, every 400 kB array is mapped afresh and its
     pages faulted in again; with `keep_freed_memory` the next array reuses them, and with

@@ -25,7 +25,7 @@ def main(argv=None) -> int:
                         "end; a killed worker costs the batch it was running)")
     s.add_argument("--overwrite", action="store_true", help="replace a store that holds another sweep")
     s.add_argument("--verify", action="store_true",
-                   help="on resume, re-hash every stored case's samples (default: only those whose chunk files "
+                   help="on resume, re-hash every stored case's chunk files (default: only those that "
                         "changed since they were written)")
     s.add_argument("--no-progress", action="store_true", help="no progress bar")
     c = sub.add_parser("check", help="check a sweep spec against its FMU without running it")

@@ -222,8 +222,8 @@ def batch_sizes(cases: int, workers: int, cases_per_task: int | None = None) -> 
     each if given, else shrinking batches (guided self-scheduling): each a quarter of what is
     left per worker, between 1 and MAX_CASES_PER_TASK. Long batches while much is left keep
     Dask's cost per case low; single cases at the end leave no worker idle while another
-    finishes a long batch (with equal batches of 4, one of two workers sat idle for about
-    100 ms at the end of a 64-case sweep of 18 ms cases)."""
+    finishes a long batch (with equal batches of 4, one of two workers sat idle for 83-95 ms
+    at the end of a 64-case sweep of 18 ms cases)."""
     if cases_per_task:
         return [min(cases_per_task, cases - i) for i in range(0, cases, cases_per_task)]
     sizes, left = [], cases
@@ -568,7 +568,7 @@ class Summary:
     startup_seconds: float = 0.0  # of `seconds`: until the workers held the FMU
     teardown_seconds: float = 0.0  # of `seconds`: after the last case was written (cluster closed, metadata)
     write_seconds: float = 0.0  # of `seconds`: the client writing the store
-    post_seconds: float = 0.0  # summed over the cases: noise and features, in the workers
+    post_seconds: float = 0.0  # summed over the cases: noise, features, encoding, hashing, in the workers
     client_cpu_seconds: float = 0.0  # CPU time of this process while cases ran (local cluster: with the scheduler)
 
 
@@ -648,7 +648,7 @@ def run(spec: Spec, out: Path, *, scheduler: str | None = None, workers: int | N
         overwrite: bool = False, progress: bool = True, verify: bool = False, cases_per_task: int | None = None,
         log=print) -> Summary:
     """Runs the sweep `spec` into the store `out` (resuming it if it holds this sweep; `verify`:
-    re-hash every stored case's samples instead of trusting unchanged chunk files;
+    re-hash every stored case's chunk files instead of trusting unchanged ones;
     `cases_per_task`: the batch size of a Dask task, default shrinking batches, `batch_sizes`)."""
     sha, case_list, provenance, z1 = prepare(spec)
     feature_output = "sensor.a_y" if "sensor.a_y" in spec.outputs else spec.outputs[0]
